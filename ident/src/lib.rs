@@ -1,0 +1,15 @@
+//! `avc-ident`: from measurements to models.
+//!
+//! - [`lti`]: the [`lti::StateSpace`] model, poles and modes, frequency response;
+//! - [`discretize`]: ZOH (Van Loan) and Tustin discretisation, the matrix exponential;
+//! - [`modal`]: real modal (block-diagonal) form after Gawronski;
+//! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
+//! - [`fsio`]: atomic output files.
+
+pub mod discretize;
+pub mod freqresp;
+pub mod fsio;
+pub mod linalg;
+pub mod lti;
+pub mod modal;
+pub mod model_io;

@@ -1,0 +1,38 @@
+//! `avc`: the active-vibration-control workbench command line.
+//!
+//! The binary only parses arguments, calls the libraries, writes files and prints summaries.
+//! Every failure on bad input is one line on stderr and exit code 2.
+
+mod cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// From measured data to a working vibration controller and the proof that it works.
+#[derive(Parser)]
+#[command(name = "avc", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    Inspect(cmd::inspect::Args),
+    C2d(cmd::c2d::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Inspect(a) => cmd::inspect::run(a),
+        Command::C2d(a) => cmd::c2d::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("avc: {}", cmd::one_line(e.as_ref()));
+            ExitCode::from(2)
+        }
+    }
+}
