@@ -1,1 +1,5 @@
+//! `avc-control`: from models to controllers.
+//!
+//! Every controller implements [`controller::Controller`], whose online `step` allocates nothing.
 
+pub mod controller;
