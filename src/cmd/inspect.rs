@@ -16,6 +16,12 @@ pub struct Args {
     /// Machine-readable JSON on stdout instead of the tables.
     #[arg(long)]
     json: bool,
+    /// Inspect only these inputs (comma-separated names, in this order).
+    #[arg(long, value_delimiter = ',')]
+    inputs: Option<Vec<String>>,
+    /// Inspect only these outputs (comma-separated names, in this order).
+    #[arg(long, value_delimiter = ',')]
+    outputs: Option<Vec<String>>,
 }
 
 /// A local maximum of |G_ij(f)| on the dense evaluation grid.
@@ -83,15 +89,32 @@ fn peaks(sys: &StateSpace, modes: &[Mode]) -> Result<Vec<Peak>, avc_ident::lti::
 }
 
 pub fn run(a: Args) -> CmdResult {
-    let sys = read_model(&a.model)?;
     let ctx = |e: avc_ident::lti::LtiError| format!("{}: {e}", a.model.display());
+    let full = read_model(&a.model)?;
+    let sys = if a.inputs.is_some() || a.outputs.is_some() {
+        let names = |sel: &Option<Vec<String>>, all: &[String]| -> Vec<String> {
+            sel.clone().unwrap_or_else(|| all.to_vec())
+        };
+        let (iu, iy) = (
+            names(&a.inputs, full.inputs()),
+            names(&a.outputs, full.outputs()),
+        );
+        let iu: Vec<&str> = iu.iter().map(String::as_str).collect();
+        let iy: Vec<&str> = iy.iter().map(String::as_str).collect();
+        full.select(&iu, &iy).map_err(ctx)?
+    } else {
+        full
+    };
     let poles: Vec<Complex64> = sys.poles().map_err(ctx)?;
     let modes = sys.modes().map_err(ctx)?;
-    let dc = sys.dc_gain().ok().map(|m| {
-        (0..m.nrows())
-            .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-            .collect::<Vec<Vec<f64>>>()
-    });
+    let dc = (sys.ninputs() > 0)
+        .then(|| sys.dc_gain().ok())
+        .flatten()
+        .map(|m| {
+            (0..m.nrows())
+                .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+                .collect::<Vec<Vec<f64>>>()
+        });
     let peaks = if sys.ninputs() > 0 && sys.noutputs() > 0 && sys.nstates() > 0 {
         peaks(&sys, &modes).map_err(ctx)?
     } else {
@@ -148,7 +171,7 @@ pub fn run(a: Args) -> CmdResult {
             let cells: Vec<String> = r.iter().map(|v| format!("{v:>14.6e}")).collect();
             println!("  {}", cells.join(" "));
         }
-    } else {
+    } else if sys.ninputs() > 0 {
         println!("\nDC gain    undefined (pole at s = 0 / z = 1)");
     }
     if !report.peaks.is_empty() {
