@@ -4,12 +4,18 @@
 //! - [`discretize`]: ZOH (Van Loan) and Tustin discretisation, the matrix exponential;
 //! - [`modal`]: real modal (block-diagonal) form after Gawronski;
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
+//! - [`record`]: the [`record::TimeRecord`] and its CSV file;
+//! - [`frf`]: the [`frf::Frf`] type and the FRF CSV file;
+//! - [`table`]: the numeric CSV layer both files share;
 //! - [`fsio`]: atomic output files.
 
 pub mod discretize;
 pub mod freqresp;
+pub mod frf;
 pub mod fsio;
 pub mod linalg;
 pub mod lti;
 pub mod modal;
 pub mod model_io;
+pub mod record;
+pub mod table;

@@ -1,0 +1,702 @@
+//! Frequency response functions and their CSV file (ARCHITECTURE.md, "FRF CSV").
+//!
+//! An [`Frf`] holds, on strictly increasing frequencies `f_k` (Hz, finite, >= 0), one complex
+//! `p x m` matrix `H[k]` per line (row = output, column = input, `H[k][(i, j)]` = response of
+//! output `i` to input `j`), the channel names and optionally the ordinary coherence of every pair.
+//! Phase convention: `H = Y / U` for `y(t) = Re(H e^{+j 2 pi f t})`, so a pure delay `tau` gives
+//! `H = e^{-j 2 pi f tau}` (negative phase slope).
+//!
+//! File: `#` comment lines, a header `freq_hz,<y>/<u>.re,<y>/<u>.im,...` and one row per line.
+//! A pair is given either as `.re` and `.im`, or as `.mag` (linear) or `.mag_db` (20 log10) with
+//! `.phase_deg`; optionally `.coh`. Coherence is kept as written: values above 1 or NaN (lines
+//! with no excitation) are allowed and reported by [`Frf::coherence_warnings`]; the response
+//! itself must be finite. [`frf_to_csv`] writes the re/im form with shortest round-trip decimals.
+
+use crate::fsio::WriteError;
+use crate::table::{push_f64, Table, TableError};
+use faer::Mat;
+use num_complex::Complex64;
+use std::path::{Path, PathBuf};
+
+/// Why an FRF is not acceptable, or an operation on it is not defined.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FrfError {
+    /// Frequencies are not finite, negative, or not strictly increasing.
+    #[error("field `freqs_hz`: entry {index} ({value} Hz) {problem}")]
+    BadFrequency {
+        index: usize,
+        value: f64,
+        problem: &'static str,
+    },
+    /// A name list is invalid (empty, bad characters, duplicate, wrong count).
+    #[error("field `{field}`: {problem}")]
+    BadNames {
+        field: &'static str,
+        problem: String,
+    },
+    /// A matrix or list has the wrong size.
+    #[error("field `{field}`: expected {expected}, found {found}")]
+    Dimension {
+        field: &'static str,
+        expected: String,
+        found: String,
+    },
+    /// A response value is NaN or infinite.
+    #[error("response {output}/{input} at {freq_hz} Hz is not finite")]
+    NonFinite {
+        output: String,
+        input: String,
+        freq_hz: f64,
+    },
+    /// A requested channel does not exist.
+    #[error("unknown {kind} `{name}` (the FRF has: {available})")]
+    UnknownChannel {
+        kind: &'static str,
+        name: String,
+        available: String,
+    },
+    /// A band holds no line of the FRF.
+    #[error("no line in the band [{fmin}, {fmax}] Hz (the FRF spans {first} to {last} Hz)")]
+    EmptyBand {
+        fmin: f64,
+        fmax: f64,
+        first: f64,
+        last: f64,
+    },
+}
+
+/// A pair whose coherence holds values outside [0, 1] or NaN.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoherenceWarning {
+    pub output: String,
+    pub input: String,
+    /// Number of lines with coherence > 1.
+    pub above_one: usize,
+    /// Number of lines with NaN (or otherwise non-finite or negative) coherence.
+    pub invalid: usize,
+    /// The largest finite value.
+    pub max: f64,
+}
+
+impl std::fmt::Display for CoherenceWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "coherence {}/{}: {} line(s) above 1 (max {}), {} line(s) NaN or outside [0, 1]",
+            self.output, self.input, self.above_one, self.max, self.invalid
+        )
+    }
+}
+
+/// A MIMO frequency response on a frequency grid, with optional ordinary coherence.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frf {
+    freqs_hz: Vec<f64>,
+    outputs: Vec<String>,
+    inputs: Vec<String>,
+    h: Vec<Mat<Complex64>>,
+    coherence: Option<Vec<Mat<f64>>>,
+}
+
+fn names_error(e: crate::lti::LtiError) -> FrfError {
+    match e {
+        crate::lti::LtiError::BadNames { field, problem } => FrfError::BadNames { field, problem },
+        other => FrfError::BadNames {
+            field: "names",
+            problem: other.to_string(),
+        },
+    }
+}
+
+impl Frf {
+    /// Build and validate: frequencies finite, >= 0, strictly increasing; names valid and
+    /// unique; one `p x m` finite matrix per line; coherence (if any) one `p x m` real matrix
+    /// per line, any values.
+    pub fn new(
+        freqs_hz: Vec<f64>,
+        outputs: Vec<String>,
+        inputs: Vec<String>,
+        h: Vec<Mat<Complex64>>,
+        coherence: Option<Vec<Mat<f64>>>,
+    ) -> Result<Frf, FrfError> {
+        for (i, &f) in freqs_hz.iter().enumerate() {
+            let problem = if !f.is_finite() {
+                Some("is not finite")
+            } else if f < 0.0 {
+                Some("is negative")
+            } else if i > 0 && f <= freqs_hz[i - 1] {
+                Some("does not increase")
+            } else {
+                None
+            };
+            if let Some(problem) = problem {
+                return Err(FrfError::BadFrequency {
+                    index: i,
+                    value: f,
+                    problem,
+                });
+            }
+        }
+        let (p, m) = (outputs.len(), inputs.len());
+        crate::lti::validate_names("outputs", &outputs, p).map_err(names_error)?;
+        crate::lti::validate_names("inputs", &inputs, m).map_err(names_error)?;
+        let dim = |field, expected: String, found: String| FrfError::Dimension {
+            field,
+            expected,
+            found,
+        };
+        if h.len() != freqs_hz.len() {
+            return Err(dim(
+                "h",
+                format!("{} matrices", freqs_hz.len()),
+                h.len().to_string(),
+            ));
+        }
+        for (k, hk) in h.iter().enumerate() {
+            if hk.nrows() != p || hk.ncols() != m {
+                return Err(dim(
+                    "h",
+                    format!("{p} x {m} at line {k}"),
+                    format!("{} x {}", hk.nrows(), hk.ncols()),
+                ));
+            }
+            for j in 0..m {
+                for i in 0..p {
+                    let v = hk[(i, j)];
+                    if !(v.re.is_finite() && v.im.is_finite()) {
+                        return Err(FrfError::NonFinite {
+                            output: outputs[i].clone(),
+                            input: inputs[j].clone(),
+                            freq_hz: freqs_hz[k],
+                        });
+                    }
+                }
+            }
+        }
+        if let Some(c) = &coherence {
+            if c.len() != freqs_hz.len() {
+                return Err(dim(
+                    "coherence",
+                    format!("{} matrices", freqs_hz.len()),
+                    c.len().to_string(),
+                ));
+            }
+            if let Some((k, ck)) = c
+                .iter()
+                .enumerate()
+                .find(|(_, ck)| ck.nrows() != p || ck.ncols() != m)
+            {
+                return Err(dim(
+                    "coherence",
+                    format!("{p} x {m} at line {k}"),
+                    format!("{} x {}", ck.nrows(), ck.ncols()),
+                ));
+            }
+        }
+        Ok(Frf {
+            freqs_hz,
+            outputs,
+            inputs,
+            h,
+            coherence,
+        })
+    }
+
+    /// Frequencies in Hz.
+    pub fn freqs_hz(&self) -> &[f64] {
+        &self.freqs_hz
+    }
+    /// Output names (rows of every `H[k]`).
+    pub fn outputs(&self) -> &[String] {
+        &self.outputs
+    }
+    /// Input names (columns of every `H[k]`).
+    pub fn inputs(&self) -> &[String] {
+        &self.inputs
+    }
+    /// One `p x m` matrix per line.
+    pub fn h(&self) -> &[Mat<Complex64>] {
+        &self.h
+    }
+    /// Ordinary coherence per pair and line, as given.
+    pub fn coherence(&self) -> Option<&[Mat<f64>]> {
+        self.coherence.as_deref()
+    }
+    /// Number of frequency lines.
+    pub fn nfreqs(&self) -> usize {
+        self.freqs_hz.len()
+    }
+    /// Number of outputs p.
+    pub fn noutputs(&self) -> usize {
+        self.outputs.len()
+    }
+    /// Number of inputs m.
+    pub fn ninputs(&self) -> usize {
+        self.inputs.len()
+    }
+
+    /// Keep only the named inputs and outputs, in the order given.
+    pub fn select(&self, inputs: &[&str], outputs: &[&str]) -> Result<Frf, FrfError> {
+        let find = |kind: &'static str, names: &[String], wanted: &str| {
+            names
+                .iter()
+                .position(|n| n == wanted)
+                .ok_or_else(|| FrfError::UnknownChannel {
+                    kind,
+                    name: wanted.to_string(),
+                    available: names.join(", "),
+                })
+        };
+        let iu = inputs
+            .iter()
+            .map(|n| find("input", &self.inputs, n))
+            .collect::<Result<Vec<_>, _>>()?;
+        let iy = outputs
+            .iter()
+            .map(|n| find("output", &self.outputs, n))
+            .collect::<Result<Vec<_>, _>>()?;
+        let h = self
+            .h
+            .iter()
+            .map(|hk| Mat::from_fn(iy.len(), iu.len(), |i, j| hk[(iy[i], iu[j])]))
+            .collect();
+        let coherence = self.coherence.as_ref().map(|c| {
+            c.iter()
+                .map(|ck| Mat::from_fn(iy.len(), iu.len(), |i, j| ck[(iy[i], iu[j])]))
+                .collect()
+        });
+        Frf::new(
+            self.freqs_hz.clone(),
+            iy.iter().map(|&i| self.outputs[i].clone()).collect(),
+            iu.iter().map(|&j| self.inputs[j].clone()).collect(),
+            h,
+            coherence,
+        )
+    }
+
+    /// The lines with `fmin <= f <= fmax`; an empty band is an error.
+    pub fn band(&self, fmin: f64, fmax: f64) -> Result<Frf, FrfError> {
+        let lo = self.freqs_hz.partition_point(|&f| f < fmin);
+        let hi = self.freqs_hz.partition_point(|&f| f <= fmax);
+        if lo >= hi {
+            return Err(FrfError::EmptyBand {
+                fmin,
+                fmax,
+                first: self.freqs_hz.first().copied().unwrap_or(f64::NAN),
+                last: self.freqs_hz.last().copied().unwrap_or(f64::NAN),
+            });
+        }
+        Ok(Frf {
+            freqs_hz: self.freqs_hz[lo..hi].to_vec(),
+            outputs: self.outputs.clone(),
+            inputs: self.inputs.clone(),
+            h: self.h[lo..hi].to_vec(),
+            coherence: self.coherence.as_ref().map(|c| c[lo..hi].to_vec()),
+        })
+    }
+
+    /// Pairs whose coherence has values above 1 or NaN/negative values (empty when clean or
+    /// when there is no coherence). For the caller to print; nothing is refused.
+    pub fn coherence_warnings(&self) -> Vec<CoherenceWarning> {
+        let Some(c) = &self.coherence else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for j in 0..self.ninputs() {
+            for i in 0..self.noutputs() {
+                let (mut above_one, mut invalid, mut max) = (0, 0, f64::NEG_INFINITY);
+                for ck in c {
+                    let v = ck[(i, j)];
+                    if v.is_finite() {
+                        max = max.max(v);
+                    }
+                    if v > 1.0 {
+                        above_one += 1;
+                    } else if v.is_nan() || v < 0.0 {
+                        invalid += 1;
+                    }
+                }
+                if above_one + invalid > 0 {
+                    out.push(CoherenceWarning {
+                        output: self.outputs[i].clone(),
+                        input: self.inputs[j].clone(),
+                        above_one,
+                        invalid,
+                        max,
+                    });
+                }
+            }
+        }
+        out
+    }
+}
+
+/// What went wrong reading or writing an FRF file; always names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum FrfFileError {
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// Malformed CSV (wrong width, not a number, no header).
+    #[error("{path}:{}:{}: {}", .source.line, .source.column, .source.msg)]
+    Syntax { path: PathBuf, source: TableError },
+    /// A header field or a value does not fit the FRF format.
+    #[error("{path}:{line}:{column}: column `{field}`: {msg}")]
+    Format {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+        field: String,
+        msg: String,
+    },
+    /// The columns do not make a valid FRF.
+    #[error("{path}: {source}")]
+    Frf {
+        path: PathBuf,
+        #[source]
+        source: FrfError,
+    },
+    #[error(transparent)]
+    Write(#[from] WriteError),
+}
+
+/// Read an FRF CSV file (either form); see the module documentation.
+pub fn read_frf(path: &Path) -> Result<Frf, FrfFileError> {
+    let text = std::fs::read_to_string(path).map_err(|source| FrfFileError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_frf(&text, path)
+}
+
+/// The columns of one output/input pair in the file (0-based column indices).
+#[derive(Default)]
+struct PairColumns {
+    re: Option<usize>,
+    im: Option<usize>,
+    mag: Option<usize>,
+    mag_db: Option<usize>,
+    phase_deg: Option<usize>,
+    coh: Option<usize>,
+}
+
+/// Parse FRF CSV text; `path` is used in error messages only.
+pub fn parse_frf(text: &str, path: &Path) -> Result<Frf, FrfFileError> {
+    let t = Table::parse(text).map_err(|source| FrfFileError::Syntax {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let format = |line: usize, column: usize, field: &str, msg: String| FrfFileError::Format {
+        path: path.to_path_buf(),
+        line,
+        column,
+        field: field.to_string(),
+        msg,
+    };
+    let hl = t.header_line;
+    if t.header[0] != "freq_hz" {
+        return Err(format(
+            hl,
+            1,
+            &t.header[0],
+            "the first column must be `freq_hz`".into(),
+        ));
+    }
+    let (mut outputs, mut inputs): (Vec<String>, Vec<String>) = (Vec::new(), Vec::new());
+    let mut pairs: Vec<((usize, usize), PairColumns)> = Vec::new();
+    for (c, field) in t.header.iter().enumerate().skip(1) {
+        let bad = |msg: &str| format(hl, c + 1, field, msg.to_string());
+        let (pair, kind) = field
+            .rsplit_once('.')
+            .ok_or_else(|| bad("expected `<y>/<u>.<re|im|mag|mag_db|phase_deg|coh>`"))?;
+        let (y, u) = pair
+            .split_once('/')
+            .ok_or_else(|| bad("expected `<output>/<input>` before the suffix"))?;
+        let index = |names: &mut Vec<String>, n: &str| match names.iter().position(|x| x == n) {
+            Some(i) => i,
+            None => {
+                names.push(n.to_string());
+                names.len() - 1
+            }
+        };
+        let key = (index(&mut outputs, y), index(&mut inputs, u));
+        let k = match pairs.iter().position(|(q, _)| *q == key) {
+            Some(k) => k,
+            None => {
+                pairs.push((key, PairColumns::default()));
+                pairs.len() - 1
+            }
+        };
+        let pc = &mut pairs[k].1;
+        let slot = match kind {
+            "re" => &mut pc.re,
+            "im" => &mut pc.im,
+            "mag" => &mut pc.mag,
+            "mag_db" => &mut pc.mag_db,
+            "phase_deg" => &mut pc.phase_deg,
+            "coh" => &mut pc.coh,
+            _ => return Err(bad("unknown suffix (re, im, mag, mag_db, phase_deg, coh)")),
+        };
+        if slot.replace(c).is_some() {
+            return Err(bad("duplicated column"));
+        }
+    }
+    let (p, m) = (outputs.len(), inputs.len());
+    let nf = t.row_lines.len();
+    let mut h = vec![Mat::<Complex64>::zeros(p, m); nf];
+    let with_coh = pairs.iter().filter(|(_, pc)| pc.coh.is_some()).count();
+    let mut coherence = (with_coh > 0).then(|| vec![Mat::<f64>::zeros(p, m); nf]);
+    for i in 0..p {
+        for j in 0..m {
+            let name = format!("{}/{}", outputs[i], inputs[j]);
+            let Some((_, pc)) = pairs.iter().find(|(q, _)| *q == (i, j)) else {
+                return Err(format(
+                    hl,
+                    1,
+                    &name,
+                    "pair missing: every output needs a column set for every input".into(),
+                ));
+            };
+            let col = |c: usize| &t.columns[c];
+            match (pc.re, pc.im, pc.mag, pc.mag_db, pc.phase_deg) {
+                (Some(re), Some(im), None, None, None) => {
+                    for (hk, (&a, &b)) in h.iter_mut().zip(col(re).iter().zip(col(im))) {
+                        hk[(i, j)] = Complex64::new(a, b);
+                    }
+                }
+                (None, None, Some(mg), None, Some(ph)) | (None, None, None, Some(mg), Some(ph)) => {
+                    let db = pc.mag_db.is_some();
+                    for (hk, (&g, &phi)) in h.iter_mut().zip(col(mg).iter().zip(col(ph))) {
+                        let a = if db { 10f64.powf(g / 20.0) } else { g };
+                        hk[(i, j)] = Complex64::from_polar(a, phi.to_radians());
+                    }
+                }
+                _ => {
+                    return Err(format(
+                        hl,
+                        1,
+                        &name,
+                        "give exactly `.re` + `.im`, or `.mag` or `.mag_db` + `.phase_deg`".into(),
+                    ))
+                }
+            }
+            if let Some(coh) = &mut coherence {
+                let Some(c) = pc.coh else {
+                    return Err(format(
+                        hl,
+                        1,
+                        &format!("{name}.coh"),
+                        "coherence is given for some pairs but not this one".into(),
+                    ));
+                };
+                for (ck, &v) in coh.iter_mut().zip(&t.columns[c]) {
+                    ck[(i, j)] = v;
+                }
+            }
+        }
+    }
+    // Non-finite response values: name the line and column.
+    for (c, field) in t.header.iter().enumerate() {
+        if field.ends_with(".coh") {
+            continue;
+        }
+        if let Some(k) = t.columns[c].iter().position(|v| !v.is_finite()) {
+            return Err(format(
+                t.row_lines[k],
+                c + 1,
+                field,
+                format!("value {} is not finite", t.columns[c][k]),
+            ));
+        }
+    }
+    Frf::new(t.columns[0].clone(), outputs, inputs, h, coherence).map_err(|source| match source {
+        FrfError::BadFrequency {
+            index,
+            value,
+            problem,
+        } => format(
+            t.row_lines[index],
+            1,
+            "freq_hz",
+            format!("{value} Hz {problem}"),
+        ),
+        source => FrfFileError::Frf {
+            path: path.to_path_buf(),
+            source,
+        },
+    })
+}
+
+/// The FRF as CSV text in the re/im form (pairs ordered output-major), `.coh` when present.
+/// `comments` become `# ` lines before the header.
+pub fn frf_to_csv(frf: &Frf, comments: &[&str]) -> String {
+    let (p, m) = (frf.noutputs(), frf.ninputs());
+    let per_pair = if frf.coherence.is_some() { 3 } else { 2 };
+    let mut s = String::with_capacity(24 * (1 + per_pair * p * m) * (frf.nfreqs() + 2));
+    for c in comments {
+        for l in c.lines() {
+            s.push_str("# ");
+            s.push_str(l);
+            s.push('\n');
+        }
+    }
+    s.push_str("freq_hz");
+    for y in &frf.outputs {
+        for u in &frf.inputs {
+            s.push_str(&format!(",{y}/{u}.re,{y}/{u}.im"));
+            if frf.coherence.is_some() {
+                s.push_str(&format!(",{y}/{u}.coh"));
+            }
+        }
+    }
+    s.push('\n');
+    for (k, &f) in frf.freqs_hz.iter().enumerate() {
+        push_f64(&mut s, f);
+        for i in 0..p {
+            for j in 0..m {
+                let v = frf.h[k][(i, j)];
+                s.push(',');
+                push_f64(&mut s, v.re);
+                s.push(',');
+                push_f64(&mut s, v.im);
+                if let Some(c) = &frf.coherence {
+                    s.push(',');
+                    push_f64(&mut s, c[k][(i, j)]);
+                }
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Write an FRF file atomically (see [`frf_to_csv`]).
+pub fn write_frf(frf: &Frf, path: &Path, comments: &[&str]) -> Result<(), FrfFileError> {
+    crate::fsio::write_atomic(path, frf_to_csv(frf, comments).as_bytes())?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p() -> &'static Path {
+        Path::new("h.csv")
+    }
+
+    fn names(v: &[&str]) -> Vec<String> {
+        v.iter().map(|s| s.to_string()).collect()
+    }
+
+    fn sample(coh: bool) -> Frf {
+        let f = vec![0.0, 0.125, 0.25, 1.0];
+        let h = f
+            .iter()
+            .map(|&x| {
+                Mat::from_fn(2, 3, |i, j| {
+                    Complex64::new(x + i as f64 / 3.0, -(j as f64) * 1e-9 + 0.1)
+                })
+            })
+            .collect();
+        let c = coh.then(|| {
+            f.iter()
+                .map(|&x| Mat::from_fn(2, 3, |i, j| x * 0.5 + (i + j) as f64 * 0.1))
+                .collect()
+        });
+        Frf::new(
+            f,
+            names(&["ldv", "acc"]),
+            names(&["piezo1", "piezo2", "shaker"]),
+            h,
+            c,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn round_trip_re_im_is_exact() {
+        for coh in [false, true] {
+            let a = sample(coh);
+            let text = frf_to_csv(&a, &["units: m/s/V"]);
+            assert!(text.starts_with("# units: m/s/V\nfreq_hz,ldv/piezo1.re,ldv/piezo1.im"));
+            let b = parse_frf(&text, p()).unwrap();
+            assert_eq!(a, b);
+            assert_eq!(frf_to_csv(&b, &["units: m/s/V"]), text);
+        }
+    }
+
+    #[test]
+    fn reads_mag_phase_forms() {
+        let text = "# x\nfreq_hz,y/u.mag_db,y/u.phase_deg,z/u.phase_deg,z/u.mag,y/u.coh,z/u.coh\n\
+                    1,20,90,-180,0.5,1.01,NaN\n2,0,0,0,2,0.5,0.5\n";
+        let f = parse_frf(text, p()).unwrap();
+        assert_eq!(f.outputs(), ["y", "z"]);
+        let h = &f.h()[0];
+        assert!((h[(0, 0)] - Complex64::new(0.0, 10.0)).norm() < 1e-14);
+        assert!((h[(1, 0)] - Complex64::new(-0.5, 0.0)).norm() < 1e-14);
+        let w = f.coherence_warnings();
+        assert_eq!(w.len(), 2);
+        assert_eq!((w[0].above_one, w[0].invalid), (1, 0));
+        assert_eq!((w[1].above_one, w[1].invalid), (0, 1));
+        assert!(w[0].to_string().contains("y/u"));
+    }
+
+    #[test]
+    fn select_and_band() {
+        let a = sample(true);
+        let s = a.select(&["shaker", "piezo1"], &["acc"]).unwrap();
+        assert_eq!((s.noutputs(), s.ninputs()), (1, 2));
+        assert_eq!(s.h()[1][(0, 0)], a.h()[1][(1, 2)]);
+        assert_eq!(
+            s.coherence().unwrap()[3][(0, 1)],
+            a.coherence().unwrap()[3][(1, 0)]
+        );
+        assert!(matches!(
+            a.select(&["nope"], &["acc"]),
+            Err(FrfError::UnknownChannel { .. })
+        ));
+        let b = a.band(0.1, 0.25).unwrap();
+        assert_eq!(b.freqs_hz(), [0.125, 0.25]);
+        assert_eq!(b.h()[0], a.h()[1]);
+        assert!(matches!(a.band(2.0, 3.0), Err(FrfError::EmptyBand { .. })));
+    }
+
+    fn err(text: &str) -> String {
+        parse_frf(text, p()).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn bad_files_name_the_place() {
+        let e = err("f,y/u.re,y/u.im\n1,1,1\n");
+        assert!(e.starts_with("h.csv:1:1:"), "{e}");
+        let e = err("freq_hz,y/u.re,y/u.im\n1,1,1\n1,1,1\n");
+        assert!(
+            e.starts_with("h.csv:3:1:") && e.contains("does not increase"),
+            "{e}"
+        );
+        let e = err("freq_hz,y/u.re,y/u.im\n1,1,1\n2,NaN,1\n");
+        assert!(e.starts_with("h.csv:3:2:"), "{e}");
+        let e = err("freq_hz,y/u.re\n1,1\n");
+        assert!(e.contains("exactly"), "{e}");
+        let e = err("freq_hz,y/u.re,y/u.im,y/u.re\n1,1,1,1\n");
+        assert!(
+            e.starts_with("h.csv:1:4:") && e.contains("duplicated"),
+            "{e}"
+        );
+        let e = err("freq_hz,y/u.re,y/u.im,y/v.re,z/v.im\n1,1,1,1,1\n");
+        assert!(e.contains("missing") || e.contains("exactly"), "{e}");
+        let e = err("freq_hz,yu.re,y/u.im\n1,1,1\n");
+        assert!(e.starts_with("h.csv:1:2:"), "{e}");
+        let e = err("freq_hz,y/u.real,y/u.im\n1,1,1\n");
+        assert!(e.contains("unknown suffix"), "{e}");
+        let e = err("freq_hz,y/u.re,y/u.im,y/v.re,y/v.im,y/u.coh\n1,1,1,1,1,1\n");
+        assert!(e.contains("y/v.coh"), "{e}");
+        let e = err("freq_hz,y y/u.re,y y/u.im\n1,1,1\n");
+        assert!(e.contains("outputs"), "{e}");
+        let e = err("freq_hz,y/u.re,y/u.im\n-1,1,1\n");
+        assert!(e.starts_with("h.csv:2:1:") && e.contains("negative"), "{e}");
+    }
+}
