@@ -1,1 +1,5 @@
 //! `avc-analysis`: experiments on the virtual rig or on recorded runs, evaluation and figures.
+
+pub mod figures;
+pub mod signals;
+pub mod sim;

@@ -1,0 +1,754 @@
+//! Closed-loop simulation of a discrete plant with a [`Controller`] in the loop.
+//!
+//! The plant is a discrete [`StateSpace`] at the control rate whose inputs are the actuators
+//! (driven by the controller through the amplifier) and the disturbance channel(s) (driven by the
+//! given signals); the measured outputs are what the controller sees. Per step `k`
+//! (`t_k = k ts`, state `x(0) = 0`, controller reset at the start of every run):
+//!
+//! 1. `y(k) = C x(k) + D_u v(k-1) + D_w w(k) + n_m(k)`: the sensor samples before the new
+//!    command goes out, so a feedthrough `D_u` sees the voltage `v(k-1)` still held by the DAC
+//!    (`v(-1) = 0`); `n_m` is white Gaussian sensor noise.
+//! 2. The controller reads `y(k - d_y)` (output delay `d_y` whole samples, zeros before the
+//!    start) and writes its command `u(k)`.
+//! 3. The amplifier applies `v(k) = clamp(u(k - d_u) + n_i(k), -u_max, u_max)` (input delay `d_u`
+//!    samples, white Gaussian input noise `n_i`, paper Fig. 2): the limit holds whatever the
+//!    controller asks for.
+//! 4. `x(k+1) = A x(k) + B_u v(k) + B_w w(k)`.
+//!
+//! Noise is seeded: ChaCha8 (`seed_from_u64(seed)`) with stream 1 for the sensor and stream 2
+//! for the input noise, `rand_distr::StandardNormal` scaled by the RMS. Same setup, signals and
+//! seed give the same [`Run`] bit for bit.
+//!
+//! The step loop does not allocate: every workspace and output buffer is sized before it starts.
+
+use avc_control::controller::{Controller, Telemetry};
+use avc_ident::lti::{Domain, StateSpace};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+
+/// Why a simulation cannot be set up or run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The plant is continuous; the simulator needs it discretised at the control rate.
+    #[error("the plant must be discrete-time at the control rate (discretise it first)")]
+    ContinuousPlant,
+    /// A named actuator, disturbance or output is not a channel of the plant.
+    #[error("unknown plant {kind} `{name}` (the plant has: {available})")]
+    UnknownChannel {
+        kind: &'static str,
+        name: String,
+        available: String,
+    },
+    /// A plant input is listed twice (as actuator and disturbance, or twice in one list).
+    #[error("plant input `{0}` is assigned twice")]
+    DuplicateInput(String),
+    /// Two recorded channels would carry the same name.
+    #[error("recorded channel name `{0}` is used twice; rename the plant channel")]
+    DuplicateChannel(String),
+    /// The setup has no disturbance channel (the run length comes from the disturbance).
+    #[error("at least one disturbance channel is needed")]
+    NoDisturbance,
+    /// The controller's input or output count differs from the setup's.
+    #[error("controller has {found} {what}, the setup has {expected}")]
+    ControllerShape {
+        what: &'static str,
+        expected: usize,
+        found: usize,
+    },
+    /// The controller runs at another sample time than the plant.
+    #[error("controller sample time {controller} s differs from the plant's {plant} s")]
+    SampleTime { plant: f64, controller: f64 },
+    /// A scalar setting is out of range.
+    #[error("field `{field}`: {problem}, found {value}")]
+    BadSetting {
+        field: &'static str,
+        problem: &'static str,
+        value: f64,
+    },
+    /// The number of disturbance signals differs from the setup's disturbance channels.
+    #[error("{found} disturbance signals given, the setup has {expected} channels")]
+    DisturbanceCount { expected: usize, found: usize },
+    /// A disturbance signal is empty, has another length than the first, or a non-finite sample.
+    #[error("disturbance `{channel}`: {problem}")]
+    BadDisturbance { channel: String, problem: String },
+}
+
+/// How the controller, the disturbance and the noise are connected to the plant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Setup {
+    /// Plant inputs driven by the controller, in the controller's command order.
+    pub actuators: Vec<String>,
+    /// Plant inputs driven by the disturbance signals, in signal order. Plant inputs in
+    /// neither list are held at 0.
+    pub disturbances: Vec<String>,
+    /// Plant outputs the controller measures, in the controller's measurement order.
+    pub measured: Vec<String>,
+    /// Amplifier limit: the applied voltage is clamped to `[-u_max, u_max]` (V, > 0; may be
+    /// `f64::INFINITY` for an ideal amplifier).
+    pub u_max: f64,
+    /// RMS of the white sensor noise added to each measured output (>= 0).
+    pub sensor_noise_rms: f64,
+    /// RMS of the white noise added to each actuator command before the amplifier limit (>= 0).
+    pub input_noise_rms: f64,
+    /// Seed of the noise generators.
+    pub seed: u64,
+    /// Whole samples between the sensor and the controller.
+    pub output_delay: usize,
+    /// Whole samples between the controller and the amplifier.
+    pub input_delay: usize,
+}
+
+/// What a recorded channel holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// A disturbance signal `w` (plant input name).
+    Disturbance,
+    /// The voltage applied to an actuator after noise and the amplifier limit, `v` (plant input name).
+    Applied,
+    /// The controller's command before delay, noise and limit, `u` (`<actuator>_cmd`).
+    Command,
+    /// A measured output, noise included, as the controller's sensor sees it (plant output name).
+    Output,
+    /// The controller's observer output error ([`Telemetry::output_error`]; `output_error`).
+    OutputError,
+    /// The controller's disturbance estimate ([`Telemetry::disturbance_estimate`]; `d_estimate`).
+    DisturbanceEstimate,
+}
+
+/// One recorded signal of a [`Run`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Channel {
+    /// Channel name, unique in the run.
+    pub name: String,
+    /// What the channel holds.
+    pub role: Role,
+    /// One sample per step; NaN where the controller reports no such quantity.
+    pub data: Vec<f64>,
+}
+
+/// A recorded simulation: the time axis and named channels of equal length.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    ts: f64,
+    time: Vec<f64>,
+    channels: Vec<Channel>,
+}
+
+impl Run {
+    /// Sample time in seconds.
+    pub fn ts(&self) -> f64 {
+        self.ts
+    }
+    /// Time of each step, `k ts` seconds.
+    pub fn time(&self) -> &[f64] {
+        &self.time
+    }
+    /// All channels in recording order: disturbances, applied voltages, commands, outputs,
+    /// output error, disturbance estimate.
+    pub fn channels(&self) -> &[Channel] {
+        &self.channels
+    }
+    /// The data of the channel called `name`.
+    pub fn channel(&self, name: &str) -> Option<&[f64]> {
+        self.channels
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| c.data.as_slice())
+    }
+    /// The channels with the given role, in recording order.
+    pub fn with_role(&self, role: Role) -> impl Iterator<Item = &Channel> {
+        self.channels.iter().filter(move |c| c.role == role)
+    }
+}
+
+/// A controller that never acts (all commands 0): the open-loop reference run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OpenLoop {
+    ninputs: usize,
+    noutputs: usize,
+    ts: f64,
+}
+
+impl OpenLoop {
+    /// Zero commands on `ninputs` actuators, reading `noutputs` outputs every `ts` seconds.
+    pub fn new(ninputs: usize, noutputs: usize, ts: f64) -> Self {
+        Self {
+            ninputs,
+            noutputs,
+            ts,
+        }
+    }
+}
+
+impl Controller for OpenLoop {
+    fn noutputs(&self) -> usize {
+        self.noutputs
+    }
+    fn ninputs(&self) -> usize {
+        self.ninputs
+    }
+    fn ts(&self) -> f64 {
+        self.ts
+    }
+    fn reset(&mut self) {}
+    fn step(&mut self, _y: &[f64], u: &mut [f64]) {
+        u.fill(0.0);
+    }
+}
+
+/// A dense row-major block of a plant matrix: the rows `rows` and columns `cols` of `m`.
+fn block(m: &faer::Mat<f64>, rows: &[usize], cols: &[usize]) -> Vec<f64> {
+    rows.iter()
+        .flat_map(|&i| cols.iter().map(move |&j| m[(i, j)]))
+        .collect()
+}
+
+/// `out += M v` for a dense row-major `M` with `v.len()` columns.
+#[inline]
+fn add_mul(out: &mut [f64], m: &[f64], v: &[f64]) {
+    if v.is_empty() {
+        return;
+    }
+    for (o, row) in out.iter_mut().zip(m.chunks_exact(v.len())) {
+        *o += row.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+    }
+}
+
+/// The plant and its wiring, ready to run closed loops.
+#[derive(Clone, Debug)]
+pub struct ClosedLoop {
+    setup: Setup,
+    ts: f64,
+    output_names: Vec<String>,
+    a: Vec<f64>,
+    bu: Vec<f64>,
+    bw: Vec<f64>,
+    c: Vec<f64>,
+    du: Vec<f64>,
+    dw: Vec<f64>,
+}
+
+fn index_of(
+    kind: &'static str,
+    names: &[String],
+    wanted: &[String],
+) -> Result<Vec<usize>, SimError> {
+    wanted
+        .iter()
+        .map(|w| {
+            names
+                .iter()
+                .position(|n| n == w)
+                .ok_or_else(|| SimError::UnknownChannel {
+                    kind,
+                    name: w.clone(),
+                    available: names.join(", "),
+                })
+        })
+        .collect()
+}
+
+impl ClosedLoop {
+    /// Validate the wiring of `setup` against the discrete `plant`.
+    pub fn new(plant: &StateSpace, setup: Setup) -> Result<Self, SimError> {
+        let Domain::Discrete { ts } = plant.domain() else {
+            return Err(SimError::ContinuousPlant);
+        };
+        if setup.disturbances.is_empty() {
+            return Err(SimError::NoDisturbance);
+        }
+        let act = index_of("input", plant.inputs(), &setup.actuators)?;
+        let dist = index_of("input", plant.inputs(), &setup.disturbances)?;
+        let meas = index_of("output", plant.outputs(), &setup.measured)?;
+        let assigned: Vec<&String> = setup.actuators.iter().chain(&setup.disturbances).collect();
+        for (i, name) in assigned.iter().enumerate() {
+            if assigned[..i].contains(name) {
+                return Err(SimError::DuplicateInput((*name).clone()));
+            }
+        }
+        if setup.u_max.is_nan() || setup.u_max <= 0.0 {
+            return Err(SimError::BadSetting {
+                field: "u_max",
+                problem: "must be > 0",
+                value: setup.u_max,
+            });
+        }
+        for (field, value) in [
+            ("sensor_noise_rms", setup.sensor_noise_rms),
+            ("input_noise_rms", setup.input_noise_rms),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(SimError::BadSetting {
+                    field,
+                    problem: "must be finite and >= 0",
+                    value,
+                });
+            }
+        }
+        let mut names: Vec<String> = setup.disturbances.clone();
+        names.extend(setup.actuators.iter().cloned());
+        names.extend(setup.actuators.iter().map(|a| format!("{a}_cmd")));
+        names.extend(setup.measured.iter().cloned());
+        names.extend(["output_error".to_string(), "d_estimate".to_string()]);
+        for (i, name) in names.iter().enumerate() {
+            if names[..i].contains(name) {
+                return Err(SimError::DuplicateChannel(name.clone()));
+            }
+        }
+        let states: Vec<usize> = (0..plant.nstates()).collect();
+        Ok(Self {
+            ts,
+            output_names: setup.measured.clone(),
+            a: block(plant.a(), &states, &states),
+            bu: block(plant.b(), &states, &act),
+            bw: block(plant.b(), &states, &dist),
+            c: block(plant.c(), &meas, &states),
+            du: block(plant.d(), &meas, &act),
+            dw: block(plant.d(), &meas, &dist),
+            setup,
+        })
+    }
+
+    /// The wiring this loop was built with.
+    pub fn setup(&self) -> &Setup {
+        &self.setup
+    }
+
+    /// Sample time of the plant in seconds.
+    pub fn ts(&self) -> f64 {
+        self.ts
+    }
+
+    fn check(
+        &self,
+        controller: &dyn Controller,
+        disturbance: &[&[f64]],
+    ) -> Result<usize, SimError> {
+        let s = &self.setup;
+        for (what, expected, found) in [
+            ("inputs", s.actuators.len(), controller.ninputs()),
+            ("outputs", s.measured.len(), controller.noutputs()),
+        ] {
+            if expected != found {
+                return Err(SimError::ControllerShape {
+                    what,
+                    expected,
+                    found,
+                });
+            }
+        }
+        let cts = controller.ts();
+        let same_rate = (cts - self.ts).abs() <= 1e-9 * self.ts;
+        if !same_rate {
+            return Err(SimError::SampleTime {
+                plant: self.ts,
+                controller: cts,
+            });
+        }
+        if disturbance.len() != s.disturbances.len() {
+            return Err(SimError::DisturbanceCount {
+                expected: s.disturbances.len(),
+                found: disturbance.len(),
+            });
+        }
+        let steps = disturbance[0].len();
+        for (name, w) in s.disturbances.iter().zip(disturbance) {
+            let problem = if steps == 0 {
+                Some("is empty".to_string())
+            } else if w.len() != steps {
+                Some(format!("has {} samples, the first has {steps}", w.len()))
+            } else {
+                w.iter()
+                    .position(|v| !v.is_finite())
+                    .map(|k| format!("sample {k} is not finite"))
+            };
+            if let Some(problem) = problem {
+                return Err(SimError::BadDisturbance {
+                    channel: name.clone(),
+                    problem,
+                });
+            }
+        }
+        Ok(steps)
+    }
+
+    /// Simulate one run: as many steps as the disturbance signals have samples (one signal per
+    /// disturbance channel of the setup, in its order). The controller is reset first.
+    pub fn run(
+        &self,
+        controller: &mut dyn Controller,
+        disturbance: &[&[f64]],
+    ) -> Result<Run, SimError> {
+        let steps = self.check(controller, disturbance)?;
+        let s = &self.setup;
+        let (n, mu, mw, p) = (
+            self.a.len().isqrt(),
+            s.actuators.len(),
+            s.disturbances.len(),
+            s.measured.len(),
+        );
+        let (dy, du) = (s.output_delay, s.input_delay);
+
+        // workspaces
+        let mut x = vec![0.0; n];
+        let mut x_next = vec![0.0; n];
+        let mut w = vec![0.0; mw];
+        let mut y = vec![0.0; p];
+        let mut y_line = vec![0.0; p * (dy + 1)]; // ring of measured outputs
+        let mut u_line = vec![0.0; mu * (du + 1)]; // ring of commands
+        let mut v = vec![0.0; mu]; // applied voltage, held until the next step
+        let mut rng_sensor = ChaCha8Rng::seed_from_u64(s.seed);
+        rng_sensor.set_stream(1);
+        let mut rng_input = ChaCha8Rng::seed_from_u64(s.seed);
+        rng_input.set_stream(2);
+
+        // recordings
+        let mut rec_w = vec![vec![0.0; steps]; mw];
+        let mut rec_v = vec![vec![0.0; steps]; mu];
+        let mut rec_u = vec![vec![0.0; steps]; mu];
+        let mut rec_y = vec![vec![0.0; steps]; p];
+        let mut rec_err = vec![0.0; steps];
+        let mut rec_dhat = vec![0.0; steps];
+
+        controller.reset();
+        for k in 0..steps {
+            for (wj, sig) in w.iter_mut().zip(disturbance) {
+                *wj = sig[k];
+            }
+            // 1. measurement, with the previously applied voltage on the feedthrough
+            y.fill(0.0);
+            add_mul(&mut y, &self.c, &x);
+            add_mul(&mut y, &self.du, &v);
+            add_mul(&mut y, &self.dw, &w);
+            if s.sensor_noise_rms > 0.0 {
+                for yi in y.iter_mut() {
+                    *yi += s.sensor_noise_rms * rng_sensor.sample::<f64, _>(StandardNormal);
+                }
+            }
+            // 2. the controller sees y(k - d_y): the ring's oldest slot (zeros before the start)
+            let slot_y = k % (dy + 1);
+            y_line[slot_y * p..(slot_y + 1) * p].copy_from_slice(&y);
+            let seen_y = (k + 1) % (dy + 1);
+            let slot_u = k % (du + 1);
+            controller.step(
+                &y_line[seen_y * p..(seen_y + 1) * p],
+                &mut u_line[slot_u * mu..(slot_u + 1) * mu],
+            );
+            let Telemetry {
+                output_error,
+                disturbance_estimate,
+            } = controller.telemetry();
+            for (j, rec) in rec_u.iter_mut().enumerate() {
+                rec[k] = u_line[slot_u * mu + j];
+            }
+            // 3. amplifier: the command u(k - d_u) (the ring's oldest slot), input noise, limit
+            let seen_u = (k + 1) % (du + 1);
+            for (j, vj) in v.iter_mut().enumerate() {
+                let cmd = u_line[seen_u * mu + j];
+                let noise = if s.input_noise_rms > 0.0 {
+                    s.input_noise_rms * rng_input.sample::<f64, _>(StandardNormal)
+                } else {
+                    0.0
+                };
+                *vj = (cmd + noise).clamp(-s.u_max, s.u_max);
+            }
+            // 4. state update
+            x_next.fill(0.0);
+            add_mul(&mut x_next, &self.a, &x);
+            add_mul(&mut x_next, &self.bu, &v);
+            add_mul(&mut x_next, &self.bw, &w);
+            std::mem::swap(&mut x, &mut x_next);
+
+            for (rec, wj) in rec_w.iter_mut().zip(&w) {
+                rec[k] = *wj;
+            }
+            for (rec, vj) in rec_v.iter_mut().zip(&v) {
+                rec[k] = *vj;
+            }
+            for (rec, yi) in rec_y.iter_mut().zip(&y) {
+                rec[k] = *yi;
+            }
+            rec_err[k] = output_error.unwrap_or(f64::NAN);
+            rec_dhat[k] = disturbance_estimate.unwrap_or(f64::NAN);
+        }
+
+        let mut channels = Vec::with_capacity(2 * mu + mw + p + 2);
+        let mut push = |name: String, role, data| channels.push(Channel { name, role, data });
+        for (name, data) in s.disturbances.iter().zip(rec_w) {
+            push(name.clone(), Role::Disturbance, data);
+        }
+        for (name, data) in s.actuators.iter().zip(rec_v) {
+            push(name.clone(), Role::Applied, data);
+        }
+        for (name, data) in s.actuators.iter().zip(rec_u) {
+            push(format!("{name}_cmd"), Role::Command, data);
+        }
+        for (name, data) in self.output_names.iter().zip(rec_y) {
+            push(name.clone(), Role::Output, data);
+        }
+        push("output_error".into(), Role::OutputError, rec_err);
+        push("d_estimate".into(), Role::DisturbanceEstimate, rec_dhat);
+        Ok(Run {
+            ts: self.ts,
+            time: (0..steps).map(|k| k as f64 * self.ts).collect(),
+            channels,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::Mat;
+
+    /// `u = -gain * y` on every actuator; reports `y` as its "output error".
+    struct StaticGain {
+        gain: f64,
+        ninputs: usize,
+        ts: f64,
+        last_y: f64,
+    }
+
+    impl Controller for StaticGain {
+        fn noutputs(&self) -> usize {
+            1
+        }
+        fn ninputs(&self) -> usize {
+            self.ninputs
+        }
+        fn ts(&self) -> f64 {
+            self.ts
+        }
+        fn reset(&mut self) {
+            self.last_y = 0.0;
+        }
+        fn step(&mut self, y: &[f64], u: &mut [f64]) {
+            self.last_y = y[0];
+            u.fill(-self.gain * y[0]);
+        }
+        fn telemetry(&self) -> Telemetry {
+            Telemetry {
+                output_error: Some(self.last_y),
+                disturbance_estimate: None,
+            }
+        }
+    }
+
+    const TS: f64 = 5e-4;
+    // x+ = A x + b_u v + b_w w,  y = c x + d_u v + d_w w
+    const A: f64 = 0.95;
+    const BU: f64 = 0.2;
+    const BW: f64 = 0.5;
+    const C: f64 = 1.3;
+    const DU: f64 = 0.1;
+    const DW: f64 = 0.05;
+
+    fn first_order() -> StateSpace {
+        let m = |r: usize, c: usize, v: &[f64]| Mat::from_fn(r, c, |i, j| v[i * c + j]);
+        StateSpace::new(
+            Domain::Discrete { ts: TS },
+            m(1, 1, &[A]),
+            m(1, 2, &[BU, BW]),
+            m(1, 1, &[C]),
+            m(1, 2, &[DU, DW]),
+            vec!["u1".into(), "w".into()],
+            vec!["y".into()],
+        )
+        .unwrap()
+    }
+
+    fn setup(u_max: f64, output_delay: usize, input_delay: usize) -> Setup {
+        Setup {
+            actuators: vec!["u1".into()],
+            disturbances: vec!["w".into()],
+            measured: vec!["y".into()],
+            u_max,
+            sensor_noise_rms: 0.0,
+            input_noise_rms: 0.0,
+            seed: 1,
+            output_delay,
+            input_delay,
+        }
+    }
+
+    fn gain(g: f64) -> StaticGain {
+        StaticGain {
+            gain: g,
+            ninputs: 1,
+            ts: TS,
+            last_y: 0.0,
+        }
+    }
+
+    fn disturbance(steps: usize) -> Vec<f64> {
+        (0..steps)
+            .map(|k| ((k as f64) * 0.37).sin() + 0.2)
+            .collect()
+    }
+
+    /// The loop written out by hand for the scalar plant.
+    fn by_hand(w: &[f64], g: f64, u_max: f64, dy: usize, du: usize) -> (Vec<f64>, Vec<f64>) {
+        let (mut x, mut v) = (0.0, 0.0);
+        let (mut ys, mut vs, mut us) = (Vec::new(), Vec::new(), Vec::new());
+        for &wk in w {
+            let y = C * x + DU * v + DW * wk;
+            ys.push(y);
+            let seen = if ys.len() > dy {
+                ys[ys.len() - 1 - dy]
+            } else {
+                0.0
+            };
+            us.push(-g * seen);
+            v = if us.len() > du {
+                us[us.len() - 1 - du]
+            } else {
+                0.0
+            };
+            v = v.clamp(-u_max, u_max);
+            vs.push(v);
+            x = A * x + BU * v + BW * wk;
+        }
+        (ys, vs)
+    }
+
+    fn close(a: &[f64], b: &[f64]) {
+        assert_eq!(a.len(), b.len());
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-13 * (1.0 + y.abs()),
+                "step {k}: {x} vs {y}"
+            );
+        }
+    }
+
+    #[test]
+    fn static_gain_loop_equals_the_hand_recursion() {
+        let w = disturbance(400);
+        for (dy, du) in [(0, 0), (2, 0), (0, 3), (1, 2)] {
+            let sim = ClosedLoop::new(&first_order(), setup(f64::INFINITY, dy, du)).unwrap();
+            let run = sim.run(&mut gain(0.8), &[&w]).unwrap();
+            let (ys, vs) = by_hand(&w, 0.8, f64::INFINITY, dy, du);
+            close(run.channel("y").unwrap(), &ys);
+            close(run.channel("u1").unwrap(), &vs);
+            assert_eq!(run.channel("w").unwrap(), w.as_slice());
+            // telemetry is recorded: the controller reports what it saw
+            let seen: Vec<f64> = (0..w.len())
+                .map(|k| if k >= dy { ys[k - dy] } else { 0.0 })
+                .collect();
+            close(run.channel("output_error").unwrap(), &seen);
+            assert!(run
+                .channel("d_estimate")
+                .unwrap()
+                .iter()
+                .all(|v| v.is_nan()));
+            assert_eq!(run.time()[10], 10.0 * TS);
+        }
+    }
+
+    #[test]
+    fn amplifier_limit_is_enforced_whatever_the_controller_asks() {
+        let w: Vec<f64> = disturbance(300).iter().map(|v| 10.0 * v).collect();
+        let sim = ClosedLoop::new(&first_order(), setup(1.0, 0, 0)).unwrap();
+        let run = sim.run(&mut gain(3.0), &[&w]).unwrap();
+        let applied = run.channel("u1").unwrap();
+        let command = run.channel("u1_cmd").unwrap();
+        assert!(applied.iter().all(|v| v.abs() <= 1.0));
+        assert!(command.iter().any(|v| v.abs() > 2.0));
+        let clipped = applied.iter().filter(|v| v.abs() == 1.0).count();
+        assert!(clipped > 50, "only {clipped} samples at the limit");
+        let (ys, vs) = by_hand(&w, 3.0, 1.0, 0, 0);
+        close(applied, &vs);
+        close(run.channel("y").unwrap(), &ys);
+    }
+
+    #[test]
+    fn noise_is_reproducible_from_the_seed() {
+        let w = disturbance(500);
+        let noisy = |seed| {
+            let s = Setup {
+                sensor_noise_rms: 0.01,
+                input_noise_rms: 0.02,
+                seed,
+                ..setup(2.0, 0, 0)
+            };
+            ClosedLoop::new(&first_order(), s)
+                .unwrap()
+                .run(&mut gain(0.8), &[&w])
+                .unwrap()
+        };
+        let (r1, r2, r3) = (noisy(5), noisy(5), noisy(6));
+        let bits = |r: &Run| -> Vec<u64> {
+            r.channels()
+                .iter()
+                .flat_map(|c| c.data.iter().map(|v| v.to_bits()))
+                .collect()
+        };
+        assert_eq!(bits(&r1), bits(&r2));
+        let (y1, y3) = (r1.channel("y").unwrap(), r3.channel("y").unwrap());
+        assert!(y1.iter().zip(y3).filter(|(a, b)| a != b).count() > 490);
+        // the noise is there, at about the requested level, on top of the clean loop
+        let (ys, _) = by_hand(&w, 0.8, 2.0, 0, 0);
+        let dev = (y1
+            .iter()
+            .zip(&ys)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            / 500.0)
+            .sqrt();
+        assert!(dev > 0.005 && dev < 0.2, "noise deviation {dev}");
+    }
+
+    #[test]
+    fn open_loop_run_is_the_plant_response_to_the_disturbance() {
+        let w = disturbance(200);
+        let sim = ClosedLoop::new(&first_order(), setup(200.0, 0, 0)).unwrap();
+        let run = sim.run(&mut OpenLoop::new(1, 1, TS), &[&w]).unwrap();
+        let (ys, _) = by_hand(&w, 0.0, 200.0, 0, 0);
+        close(run.channel("y").unwrap(), &ys);
+        assert!(run
+            .with_role(Role::Applied)
+            .all(|c| c.data.iter().all(|&v| v == 0.0)));
+    }
+
+    #[test]
+    fn wiring_errors_are_named() {
+        let plant = first_order();
+        let bad = Setup {
+            actuators: vec!["u9".into()],
+            ..setup(1.0, 0, 0)
+        };
+        assert!(matches!(
+            ClosedLoop::new(&plant, bad),
+            Err(SimError::UnknownChannel { .. })
+        ));
+        let twice = Setup {
+            disturbances: vec!["u1".into()],
+            ..setup(1.0, 0, 0)
+        };
+        assert_eq!(
+            ClosedLoop::new(&plant, twice).unwrap_err(),
+            SimError::DuplicateInput("u1".into())
+        );
+        assert!(matches!(
+            ClosedLoop::new(&plant, setup(0.0, 0, 0)),
+            Err(SimError::BadSetting { field: "u_max", .. })
+        ));
+        let sim = ClosedLoop::new(&plant, setup(1.0, 0, 0)).unwrap();
+        let w = disturbance(10);
+        assert!(matches!(
+            sim.run(&mut OpenLoop::new(2, 1, TS), &[&w]),
+            Err(SimError::ControllerShape { what: "inputs", .. })
+        ));
+        assert!(matches!(
+            sim.run(&mut OpenLoop::new(1, 1, 1e-3), &[&w]),
+            Err(SimError::SampleTime { .. })
+        ));
+        let mut nan = w.clone();
+        nan[3] = f64::NAN;
+        assert!(matches!(
+            sim.run(&mut OpenLoop::new(1, 1, TS), &[&nan]),
+            Err(SimError::BadDisturbance { .. })
+        ));
+    }
+}
