@@ -23,6 +23,7 @@
 
 use avc_control::controller::{Controller, Telemetry};
 use avc_ident::lti::{Domain, StateSpace};
+use avc_ident::record::{RecordError, TimeRecord};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -159,6 +160,26 @@ impl Run {
     /// The channels with the given role, in recording order.
     pub fn with_role(&self, role: Role) -> impl Iterator<Item = &Channel> {
         self.channels.iter().filter(move |c| c.role == role)
+    }
+
+    /// The run as a time record (`fs = 1 / ts`, start 0 s) with every channel in recording
+    /// order, except the telemetry channels the controller never reported (all NaN, e.g. the
+    /// open loop's observer error). Any other non-finite sample (a diverged run) is an error.
+    pub fn to_record(&self) -> Result<TimeRecord, RecordError> {
+        let kept: Vec<&Channel> = self
+            .channels
+            .iter()
+            .filter(|c| {
+                let telemetry = matches!(c.role, Role::OutputError | Role::DisturbanceEstimate);
+                !(telemetry && c.data.iter().all(|v| v.is_nan()))
+            })
+            .collect();
+        TimeRecord::new(
+            1.0 / self.ts,
+            0.0,
+            kept.iter().map(|c| c.name.clone()).collect(),
+            kept.iter().map(|c| c.data.clone()).collect(),
+        )
     }
 }
 
@@ -643,6 +664,11 @@ mod tests {
                 .iter()
                 .all(|v| v.is_nan()));
             assert_eq!(run.time()[10], 10.0 * TS);
+            // as a time record: every channel but the unreported disturbance estimate
+            let rec = run.to_record().unwrap();
+            assert_eq!(rec.names(), ["w", "u1", "u1_cmd", "y", "output_error"]);
+            assert_eq!(rec.fs_hz(), 1.0 / TS);
+            assert_eq!(rec.channel("y").unwrap(), run.channel("y").unwrap());
         }
     }
 
