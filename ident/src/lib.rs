@@ -4,16 +4,24 @@
 //! - [`discretize`]: ZOH (Van Loan) and Tustin discretisation, the matrix exponential;
 //! - [`modal`]: real modal (block-diagonal) form after Gawronski;
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
-//! - [`fsio`]: atomic output files;
+//! - [`record`]: the [`record::TimeRecord`] and its CSV file;
+//! - [`frf`]: the [`frf::Frf`] type and the FRF CSV file;
+//! - [`table`]: the numeric CSV layer both files share;
 //! - [`uff`]: Universal File Format dataset 58 (ASCII and binary 58b), read and write;
-//! - [`mat`]: MATLAB MAT v5 reader (numeric, char, struct and cell arrays).
+//! - [`mat`]: MATLAB MAT v5 reader (numeric, char, struct and cell arrays);
+//! - [`import`]: FRFs and time records from CSV, UFF or MAT files, by extension or format;
+//! - [`fsio`]: atomic output files.
 
 pub mod discretize;
 pub mod freqresp;
+pub mod frf;
 pub mod fsio;
+pub mod import;
 pub mod linalg;
 pub mod lti;
 pub mod mat;
 pub mod modal;
 pub mod model_io;
+pub mod record;
+pub mod table;
 pub mod uff;

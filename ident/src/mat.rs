@@ -15,6 +15,9 @@
 //! checked against the bytes present, the inflated size is capped, and nesting is limited, so a
 //! hostile file neither exhausts memory nor the stack.
 
+mod record;
+
+pub use record::record_from_mat;
 use std::path::{Path, PathBuf};
 
 /// What went wrong reading a MAT file; always names the file, with a byte offset where it applies.
@@ -36,12 +39,6 @@ pub enum MatError {
     Malformed {
         path: PathBuf,
         offset: usize,
-        msg: String,
-    },
-    #[error("{path}: variable `{variable}`: {msg}")]
-    Content {
-        path: PathBuf,
-        variable: String,
         msg: String,
     },
 }
@@ -363,7 +360,7 @@ impl Reader<'_> {
         let big = self.big;
         macro_rules! conv {
             ($ty:ty, $n:expr) => {{
-                if d.len() % $n != 0 {
+                if !d.chunks_exact($n).remainder().is_empty() {
                     return Err(self.err(
                         t.data,
                         format!(

@@ -93,5 +93,5 @@ fn mpstd_four_binary_records_with_crlf_quirk() {
         );
         assert_eq!(r.axes[1].units, "m/s2");
     }
-    assert_eq!(real(&f.records[0].ordinate)[0], 0.080148339_f32 as f64);
+    assert_eq!(real(&f.records[0].ordinate)[0], 0.080_148_34_f32 as f64);
 }

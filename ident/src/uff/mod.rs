@@ -32,8 +32,10 @@
 
 mod ascii;
 mod binary;
+mod convert;
 mod write;
 
+pub use convert::{frf_from_records, frf_to_records, record_from_records, record_to_records};
 pub use write::{uff_bytes, write_uff, Encoding};
 
 use num_complex::Complex64;
@@ -304,11 +306,8 @@ pub fn parse_uff(bytes: &[u8], path: &Path) -> Result<UffFile, UffError> {
     let mut cur = Cursor::new(bytes, path);
     let mut records = Vec::new();
     let mut skipped = Vec::new();
-    loop {
-        // Blank lines between blocks are tolerated.
-        let Some(line) = cur.next_nonblank_line() else {
-            break;
-        };
+    // Blank lines between blocks are tolerated.
+    while let Some(line) = cur.next_nonblank_line() {
         if line.trim() != "-1" {
             return Err(cur.framing(format!(
                 "expected `-1` opening a dataset, found `{}`",

@@ -220,6 +220,6 @@ fn refuses_bad_headers_and_impossible_sizes() {
     }
     let e = parse_uff(b"    -1\n   151\n x\n    -1\n", p()).unwrap_err();
     assert!(matches!(e, UffError::NoFunctions { .. }), "{e}");
-    let e = parse_uff(good[..good.len() - 20].as_bytes(), p()).unwrap_err();
+    let e = parse_uff(&good.as_bytes()[..good.len() - 20], p()).unwrap_err();
     assert!(e.to_string().contains("closing `-1`"), "{e}");
 }

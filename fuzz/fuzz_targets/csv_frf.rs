@@ -1,0 +1,10 @@
+#![no_main]
+//! FRF CSV reader: any bytes give an FRF or an error, never a panic.
+use libfuzzer_sys::fuzz_target;
+use std::path::Path;
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(text) = std::str::from_utf8(data) {
+        let _ = avc_ident::frf::parse_frf(text, Path::new("fuzz.csv"));
+    }
+});

@@ -1,0 +1,244 @@
+//! FRFs and time records from any supported file: CSV (ARCHITECTURE.md formats), UFF dataset 58
+//! (`.uff`, `.unv`; ASCII or binary) and MATLAB MAT v5 (`.mat`, time records only), chosen by
+//! extension ([`Format::Auto`]) or explicitly; and the matching writers for CSV and UFF.
+//! Every output goes through [`crate::fsio::write_atomic`] and never replaces an input.
+
+use crate::frf::{self, Frf, FrfFileError};
+use crate::fsio::WriteError;
+use crate::mat::{self, MatError};
+use crate::record::{self, RecordFileError, TimeRecord};
+use crate::uff::{self, Encoding, Precision, UffError};
+use std::path::{Path, PathBuf};
+
+/// A file format, or `Auto` to choose by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Auto,
+    Csv,
+    Uff,
+    Mat,
+}
+
+impl std::str::FromStr for Format {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.to_ascii_lowercase().as_str() {
+            "auto" => Ok(Format::Auto),
+            "csv" => Ok(Format::Csv),
+            "uff" | "unv" => Ok(Format::Uff),
+            "mat" => Ok(Format::Mat),
+            _ => Err(format!("unknown format `{s}` (auto, csv, uff, mat)")),
+        }
+    }
+}
+
+/// How to make a time record of a MAT numeric matrix (ignored for other files).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RecordOptions {
+    /// The variable to read; by default the only dSPACE struct or 2-D numeric matrix.
+    pub variable: Option<String>,
+    /// 1-based column holding the time in seconds.
+    pub time_column: Option<usize>,
+    /// Sample rate in Hz when there is no time column.
+    pub fs_hz: Option<f64>,
+}
+
+/// What went wrong importing or exporting; always names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum ImportError {
+    #[error(transparent)]
+    Frf(#[from] FrfFileError),
+    #[error(transparent)]
+    Record(#[from] RecordFileError),
+    #[error(transparent)]
+    Uff(#[from] UffError),
+    #[error(transparent)]
+    Mat(#[from] MatError),
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// The file was read but does not hold what was asked for.
+    #[error("{path}: {msg}")]
+    Content { path: PathBuf, msg: String },
+    #[error("{path}: cannot tell the format from the extension (.csv, .uff, .unv, .mat); give it explicitly")]
+    UnknownExtension { path: PathBuf },
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// `format`, or the one the extension of `path` names.
+pub fn resolve(path: &Path, format: Format) -> Result<Format, ImportError> {
+    if format != Format::Auto {
+        return Ok(format);
+    }
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("csv") => Ok(Format::Csv),
+        Some("uff") | Some("unv") => Ok(Format::Uff),
+        Some("mat") => Ok(Format::Mat),
+        _ => Err(ImportError::UnknownExtension {
+            path: path.to_path_buf(),
+        }),
+    }
+}
+
+/// What a file holds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Data {
+    Frf(Frf),
+    Record(TimeRecord),
+}
+
+fn content(path: &Path) -> impl Fn(String) -> ImportError + '_ {
+    move |msg| ImportError::Content {
+        path: path.to_path_buf(),
+        msg,
+    }
+}
+
+fn read_bytes(path: &Path) -> Result<Vec<u8>, ImportError> {
+    std::fs::read(path).map_err(|source| ImportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Read an FRF (CSV or UFF).
+pub fn read_frf(path: &Path, format: Format) -> Result<Frf, ImportError> {
+    match resolve(path, format)? {
+        Format::Csv => Ok(frf::read_frf(path)?),
+        Format::Uff => {
+            let f = uff::read_uff(path)?;
+            uff::frf_from_records(&f.records).map_err(content(path))
+        }
+        _ => Err(content(path)(
+            "a MAT file holds time records here; FRFs are read from CSV or UFF".into(),
+        )),
+    }
+}
+
+/// Read a time record (CSV, UFF, or MAT with `opts`).
+pub fn read_record(
+    path: &Path,
+    format: Format,
+    opts: &RecordOptions,
+) -> Result<TimeRecord, ImportError> {
+    match resolve(path, format)? {
+        Format::Csv => Ok(record::read_record(path)?),
+        Format::Uff => {
+            let f = uff::read_uff(path)?;
+            uff::record_from_records(&f.records).map_err(content(path))
+        }
+        _ => {
+            let f = mat::read_mat(path)?;
+            mat::record_from_mat(&f, opts).map_err(content(path))
+        }
+    }
+}
+
+/// Read whatever the file holds: an FRF (CSV with `freq_hz`, UFF with FRF records) or a time
+/// record (CSV with `time_s`/`k`, UFF time responses, MAT).
+pub fn read_data(path: &Path, format: Format, opts: &RecordOptions) -> Result<Data, ImportError> {
+    match resolve(path, format)? {
+        Format::Csv => {
+            let bytes = read_bytes(path)?;
+            let text = String::from_utf8(bytes).map_err(|e| {
+                content(path)(format!(
+                    "not UTF-8 text (byte {}); save the CSV as UTF-8",
+                    e.utf8_error().valid_up_to()
+                ))
+            })?;
+            let is_frf = crate::table::Table::parse(&text)
+                .map(|t| t.header[0] == "freq_hz")
+                .unwrap_or(false);
+            if is_frf {
+                Ok(Data::Frf(frf::parse_frf(&text, path)?))
+            } else {
+                Ok(Data::Record(record::parse_record(&text, path)?))
+            }
+        }
+        Format::Uff => {
+            let f = uff::read_uff(path)?;
+            if f.records
+                .iter()
+                .any(|r| r.function == uff::FunctionType::Frf)
+            {
+                uff::frf_from_records(&f.records)
+                    .map(Data::Frf)
+                    .map_err(content(path))
+            } else {
+                uff::record_from_records(&f.records)
+                    .map(Data::Record)
+                    .map_err(content(path))
+            }
+        }
+        _ => read_record(path, Format::Mat, opts).map(Data::Record),
+    }
+}
+
+/// Write `data` to `path` as CSV or UFF (by `format` or extension; `encoding` for UFF, double
+/// precision), refusing to replace any of `inputs`.
+pub fn write_data(
+    data: &Data,
+    path: &Path,
+    format: Format,
+    encoding: Encoding,
+    inputs: &[&Path],
+) -> Result<(), ImportError> {
+    crate::fsio::ensure_not_input(path, inputs)?;
+    match (resolve(path, format)?, data) {
+        (Format::Csv, Data::Frf(f)) => Ok(frf::write_frf(f, path, &[])?),
+        (Format::Csv, Data::Record(r)) => Ok(record::write_record(r, path, &[])?),
+        (Format::Uff, d) => {
+            let records = match d {
+                Data::Frf(f) => uff::frf_to_records(f, Precision::Double),
+                Data::Record(r) => uff::record_to_records(r, Precision::Double),
+            };
+            Ok(uff::write_uff(path, &records, encoding)?)
+        }
+        _ => Err(content(path)("MAT files are read, not written".into())),
+    }
+}
+
+/// A valid channel name from a file's label: `+` dropped, blanks and other characters outside
+/// letters, digits, `_` and `-` replaced by `_` (`Mic 01` -> `Mic_01`, `1+Z` -> `1Z`); `ch` if
+/// nothing is left.
+pub fn channel_name(raw: &str) -> String {
+    let s: String = raw
+        .trim()
+        .chars()
+        .filter(|&c| c != '+')
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() {
+        "ch".into()
+    } else {
+        s
+    }
+}
+
+/// The names with repeats made unique by `_2`, `_3`, ... suffixes.
+pub fn unique_names(names: Vec<String>) -> Vec<String> {
+    let mut out: Vec<String> = Vec::with_capacity(names.len());
+    for n in names {
+        let mut candidate = n.clone();
+        let mut k = 2;
+        while out.contains(&candidate) {
+            candidate = format!("{n}_{k}");
+            k += 1;
+        }
+        out.push(candidate);
+    }
+    out
+}

@@ -1,0 +1,70 @@
+//! `avc convert`: FRFs and time records between CSV, UFF58 (ASCII or binary) and from MAT.
+
+use super::CmdResult;
+use avc_ident::import::{read_data, write_data, Data, Format, RecordOptions};
+use avc_ident::uff::Encoding;
+use std::path::PathBuf;
+
+/// Convert an FRF or a time record between CSV and UFF dataset 58 (and read MAT recordings).
+///
+/// The formats follow the extensions (.csv, .uff/.unv, .mat) unless given.
+/// Examples: `avc convert plant_frf.csv plant_frf.uff --binary`,
+/// `avc convert run.mat run.csv --fs 1024`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Input file (.csv, .uff, .unv, .mat).
+    input: PathBuf,
+    /// Output file (.csv, .uff, .unv).
+    output: PathBuf,
+    /// Input format: auto, csv, uff, mat.
+    #[arg(long, default_value = "auto")]
+    format: Format,
+    /// Output format: auto, csv, uff.
+    #[arg(long, default_value = "auto")]
+    to: Format,
+    /// Write UFF as binary 58b (little-endian doubles) instead of ASCII.
+    #[arg(long)]
+    binary: bool,
+    /// MAT: the variable to read.
+    #[arg(long)]
+    variable: Option<String>,
+    /// MAT numeric matrix: 1-based column holding the time in seconds.
+    #[arg(long)]
+    time_column: Option<usize>,
+    /// MAT numeric matrix without a time column: the sample rate in Hz.
+    #[arg(long)]
+    fs: Option<f64>,
+}
+
+pub fn run(a: Args) -> CmdResult {
+    let opts = RecordOptions {
+        variable: a.variable,
+        time_column: a.time_column,
+        fs_hz: a.fs,
+    };
+    let data = read_data(&a.input, a.format, &opts)?;
+    let encoding = if a.binary {
+        Encoding::Binary
+    } else {
+        Encoding::Ascii
+    };
+    write_data(&data, &a.output, a.to, encoding, &[&a.input])?;
+    match &data {
+        Data::Frf(f) => println!(
+            "wrote {}: FRF, {} outputs x {} inputs, {} lines",
+            a.output.display(),
+            f.noutputs(),
+            f.ninputs(),
+            f.nfreqs()
+        ),
+        Data::Record(r) => println!(
+            "wrote {}: time record, {} channels ({}), {} samples at {} Hz",
+            a.output.display(),
+            r.names().len(),
+            r.names().join(", "),
+            r.len(),
+            r.fs_hz()
+        ),
+    }
+    Ok(())
+}
