@@ -1,7 +1,9 @@
 //! The numeric CSV layer shared by the time-record and FRF files (ARCHITECTURE.md, "File formats").
 //!
 //! A table is: optional `#` comment lines (anywhere), one header row of names, then rows of
-//! comma-separated decimal numbers, all of the header's width. Blank lines are skipped. Numbers
+//! comma-separated decimal numbers, all of the header's width. Blank lines are skipped; a UTF-8
+//! byte-order mark, CRLF line ends and trailing separators (`1,2,`) are accepted. Decimal commas
+//! (`1,5;2,25` or `1,5,2,25`) are refused with a hint, never misread. Numbers
 //! are parsed with Rust's `f64` parser, so `NaN` and `inf` are accepted here; whether a
 //! non-finite value is allowed is the caller's decision (coherence may be NaN, samples may not).
 //! Line numbers are 1-based lines of the file; columns are 1-based field positions.
@@ -43,9 +45,19 @@ impl Table {
         let mut header: Option<(usize, Vec<String>)> = None;
         let mut columns: Vec<Vec<f64>> = Vec::new();
         let mut row_lines = Vec::new();
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         for (i, raw) in text.lines().enumerate() {
             let line = i + 1;
             let l = raw.trim();
+            if l.contains(';') && !l.starts_with('#') {
+                return Err(TableError {
+                    line,
+                    column: 1,
+                    msg: "`;` separators (a decimal-comma export?): write `,`-separated values with `.` as the decimal point".into(),
+                });
+            }
+            // Trailing separators, as some spreadsheets write them.
+            let l = l.trim_end_matches(|c: char| c == ',' || c.is_whitespace());
             if l.is_empty() {
                 continue;
             }
@@ -73,7 +85,10 @@ impl Table {
                             return Err(TableError {
                                 line,
                                 column: k + 1,
-                                msg: format!("more fields than the {} header columns", names.len()),
+                                msg: format!(
+                                    "more fields than the {} header columns (decimal commas? use `.` as the decimal point)",
+                                    names.len()
+                                ),
                             });
                         }
                         let f = field.trim();
@@ -192,5 +207,16 @@ mod tests {
         assert_eq!(fmt_f64(1e-300), "1e-300");
         assert_eq!(fmt_f64(2048.0), "2048");
         assert_eq!(fmt_f64(f64::NAN), "NaN");
+    }
+
+    #[test]
+    fn bom_crlf_trailing_separators_and_decimal_commas() {
+        let t = Table::parse("\u{feff}# c\r\na,b,\r\n1,2,\r\n3,4\r\n").unwrap();
+        assert_eq!(t.header, ["a", "b"]);
+        assert_eq!(t.columns[1], [2.0, 4.0]);
+        let e = Table::parse("a;b\n1,5;2,5\n").unwrap_err();
+        assert!(e.msg.contains("decimal point") && e.line == 1, "{e}");
+        let e = Table::parse("a,b\n1,5,2,5\n").unwrap_err();
+        assert!(e.msg.contains("decimal commas") && e.line == 2, "{e}");
     }
 }
