@@ -1,0 +1,212 @@
+//! A runs directory: the closed-loop experiments of one scenario, one time record per controller,
+//! plus a `manifest.json` saying which channel is what (ARCHITECTURE.md, "Runs directory").
+//!
+//! The same layout serves simulated runs (`avc simulate`) and a user's recorded lab runs, so
+//! both go through the same evaluation (`avc analyze`).
+
+use avc_ident::record::{read_record, write_record, RecordFileError, TimeRecord};
+use std::path::{Path, PathBuf};
+
+/// Which channel is what, and the settings needed to judge the runs.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// Scenario name (`pulse`, `chirp`, `random`, `saturation`, or a user's label).
+    pub scenario: String,
+    /// Controllers, one run file `<name>.csv` each; `open` (if present) is the reference.
+    pub controllers: Vec<String>,
+    /// The disturbance channel (e.g. `shaker`).
+    pub disturbance: String,
+    /// The measured output (e.g. `ldv`).
+    pub output: String,
+    /// The actuator channels (e.g. `piezo1`, `piezo2`), volts at the actuators.
+    pub actuators: Vec<String>,
+    /// Actuator limit, volts (paper: 200).
+    pub u_max: f64,
+    /// Natural frequencies (Hz) at which attenuation is reported.
+    #[serde(default)]
+    pub modes_hz: Vec<f64>,
+    /// Free-form provenance (seed, design file, rig settings...).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+}
+
+/// Why a runs directory cannot be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum RunsError {
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path}:{line}:{column}: malformed manifest: {msg}")]
+    Manifest {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+        msg: String,
+    },
+    #[error("{path}: {msg}")]
+    Invalid { path: PathBuf, msg: String },
+    #[error(transparent)]
+    Record(#[from] RecordFileError),
+    #[error(transparent)]
+    Write(#[from] avc_ident::fsio::WriteError),
+}
+
+/// A scenario's runs, in manifest order.
+#[derive(Clone, Debug)]
+pub struct RunSet {
+    pub manifest: Manifest,
+    pub runs: Vec<(String, TimeRecord)>,
+}
+
+impl RunSet {
+    /// The run of one controller.
+    pub fn run(&self, controller: &str) -> Option<&TimeRecord> {
+        self.runs
+            .iter()
+            .find(|(c, _)| c == controller)
+            .map(|(_, r)| r)
+    }
+}
+
+fn check(manifest: &Manifest, runs: &[(String, TimeRecord)], path: &Path) -> Result<(), RunsError> {
+    let invalid = |msg: String| RunsError::Invalid {
+        path: path.to_path_buf(),
+        msg,
+    };
+    if !(manifest.u_max.is_finite() && manifest.u_max > 0.0) {
+        return Err(invalid(format!(
+            "u_max must be > 0 V, found {}",
+            manifest.u_max
+        )));
+    }
+    if manifest.controllers.is_empty() {
+        return Err(invalid("the manifest lists no controllers".into()));
+    }
+    for (name, rec) in runs {
+        for ch in std::iter::once(&manifest.disturbance)
+            .chain(std::iter::once(&manifest.output))
+            .chain(&manifest.actuators)
+        {
+            rec.channel(ch)
+                .map_err(|e| invalid(format!("run `{name}`: {e}")))?;
+        }
+        if (rec.fs_hz() - runs[0].1.fs_hz()).abs() > 1e-9 * rec.fs_hz() {
+            return Err(invalid(format!(
+                "run `{name}` is sampled at {} Hz, run `{}` at {} Hz",
+                rec.fs_hz(),
+                runs[0].0,
+                runs[0].1.fs_hz()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Read `dir/manifest.json` and every `dir/<controller>.csv` it lists.
+pub fn read_runs(dir: &Path) -> Result<RunSet, RunsError> {
+    let mpath = dir.join("manifest.json");
+    let text = std::fs::read_to_string(&mpath).map_err(|source| RunsError::Io {
+        path: mpath.clone(),
+        source,
+    })?;
+    let manifest: Manifest = serde_json::from_str(&text).map_err(|e| RunsError::Manifest {
+        path: mpath.clone(),
+        line: e.line(),
+        column: e.column(),
+        msg: e.to_string(),
+    })?;
+    let runs = manifest
+        .controllers
+        .iter()
+        .map(|c| Ok((c.clone(), read_record(&dir.join(format!("{c}.csv")))?)))
+        .collect::<Result<Vec<_>, RunsError>>()?;
+    check(&manifest, &runs, &mpath)?;
+    Ok(RunSet { manifest, runs })
+}
+
+/// Write the runs and the manifest into `dir` (created if needed), each file atomically.
+pub fn write_runs(set: &RunSet, dir: &Path) -> Result<(), RunsError> {
+    check(&set.manifest, &set.runs, &dir.join("manifest.json"))?;
+    std::fs::create_dir_all(dir).map_err(|source| RunsError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    for (name, rec) in &set.runs {
+        write_record(
+            rec,
+            &dir.join(format!("{name}.csv")),
+            &[&format!("controller={name}")],
+        )?;
+    }
+    let mut json =
+        serde_json::to_string_pretty(&set.manifest).expect("manifest serialisation cannot fail");
+    json.push('\n');
+    avc_ident::fsio::write_atomic(&dir.join("manifest.json"), json.as_bytes())?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(scale: f64) -> TimeRecord {
+        let n = 100;
+        let d: Vec<f64> = (0..n).map(|k| (k as f64 * 0.1).sin()).collect();
+        let y: Vec<f64> = d.iter().map(|v| v * scale).collect();
+        let u = vec![0.0; n];
+        TimeRecord::new(
+            2000.0,
+            0.0,
+            vec![
+                "shaker".into(),
+                "piezo1".into(),
+                "piezo2".into(),
+                "ldv".into(),
+            ],
+            vec![d, u.clone(), u, y],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn round_trip_and_errors() {
+        let dir = std::env::temp_dir().join(format!("avc_runs_{}", std::process::id()));
+        let manifest = Manifest {
+            scenario: "pulse".into(),
+            controllers: vec!["open".into(), "mpc".into()],
+            disturbance: "shaker".into(),
+            output: "ldv".into(),
+            actuators: vec!["piezo1".into(), "piezo2".into()],
+            u_max: 200.0,
+            modes_hz: vec![16.1],
+            description: None,
+        };
+        let set = RunSet {
+            manifest: manifest.clone(),
+            runs: vec![("open".into(), record(1.0)), ("mpc".into(), record(0.5))],
+        };
+        write_runs(&set, &dir).unwrap();
+        let back = read_runs(&dir).unwrap();
+        assert_eq!(back.manifest, manifest);
+        assert_eq!(back.run("mpc").unwrap(), &record(0.5));
+        let bad = RunSet {
+            manifest: Manifest {
+                output: "acc".into(),
+                ..manifest
+            },
+            runs: set.runs.clone(),
+        };
+        let e = write_runs(&bad, &dir).unwrap_err();
+        assert!(e.to_string().contains("unknown channel `acc`"), "{e}");
+        std::fs::write(dir.join("manifest.json"), "{\"scenario\": 3}").unwrap();
+        assert!(matches!(
+            read_runs(&dir),
+            Err(RunsError::Manifest { line: 1, .. })
+        ));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
