@@ -3,3 +3,5 @@
 pub mod figures;
 pub mod signals;
 pub mod sim;
+pub mod evaluate;
+pub mod runs;
