@@ -6,6 +6,7 @@
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
 //! - [`record`]: the [`record::TimeRecord`] and its CSV file;
 //! - [`frf`]: the [`frf::Frf`] type and the FRF CSV file;
+//! - [`spectral`]: Welch cross-spectral matrices, H1/H2, coherence ([`window`]: the windows);
 //! - [`table`]: the numeric CSV layer both files share;
 //! - [`fsio`]: atomic output files.
 
@@ -18,4 +19,6 @@ pub mod lti;
 pub mod modal;
 pub mod model_io;
 pub mod record;
+pub mod spectral;
 pub mod table;
+pub mod window;
