@@ -2,6 +2,8 @@
 //! 10923), 60 averages (338 583 samples), 1 excitation + 3 responses; H1, ordinary and multiple
 //! coherence. The record is also written to `target/welch_bench_record.f64` (little-endian f64,
 //! channel-major, 4 x 338 583) so that `benches/welch_scipy.py` times scipy on the same data.
+//!
+//! Run: `cargo bench -p avc-ident --bench welch`, then `python3 ident/benches/welch_scipy.py`.
 
 use avc_ident::record::TimeRecord;
 use avc_ident::spectral::{estimate_frf, Detrend, Estimator, Overlap, WelchConfig};
