@@ -21,6 +21,7 @@ enum Command {
     Inspect(cmd::inspect::Args),
     C2d(cmd::c2d::Args),
     Convert(cmd::convert::Args),
+    Frf(cmd::frf::Args),
 }
 
 fn main() -> ExitCode {
@@ -29,6 +30,7 @@ fn main() -> ExitCode {
         Command::Inspect(a) => cmd::inspect::run(a),
         Command::C2d(a) => cmd::c2d::run(a),
         Command::Convert(a) => cmd::convert::run(a),
+        Command::Frf(a) => cmd::frf::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

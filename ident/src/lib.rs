@@ -6,6 +6,7 @@
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
 //! - [`record`]: the [`record::TimeRecord`] and its CSV file;
 //! - [`frf`]: the [`frf::Frf`] type and the FRF CSV file;
+//! - [`spectral`]: Welch cross-spectral matrices, H1/H2, coherence ([`window`]: the windows);
 //! - [`table`]: the numeric CSV layer both files share;
 //! - [`uff`]: Universal File Format dataset 58 (ASCII and binary 58b), read and write;
 //! - [`mat`]: MATLAB MAT v5 reader (numeric, char, struct and cell arrays);
@@ -23,5 +24,7 @@ pub mod mat;
 pub mod modal;
 pub mod model_io;
 pub mod record;
+pub mod spectral;
 pub mod table;
 pub mod uff;
+pub mod window;

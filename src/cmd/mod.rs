@@ -2,6 +2,7 @@
 
 pub mod c2d;
 pub mod convert;
+pub mod frf;
 pub mod inspect;
 
 /// Every subcommand returns this; `main` prints the error on one line and exits 2.
