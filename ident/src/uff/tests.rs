@@ -223,3 +223,13 @@ fn refuses_bad_headers_and_impossible_sizes() {
     let e = parse_uff(&good.as_bytes()[..good.len() - 20], p()).unwrap_err();
     assert!(e.to_string().contains("closing `-1`"), "{e}");
 }
+
+#[test]
+fn writer_refuses_what_uff58_cannot_hold() {
+    let mut r = frf_record(Precision::Single, Abscissa::Uneven(vec![1.0]), 2);
+    assert!(uff_bytes(std::slice::from_ref(&r), Encoding::Binary).is_err());
+    r.response.entity = "eleven_char".into();
+    r.abscissa = Abscissa::Uneven(vec![1.0, 2.0]);
+    let e = uff_bytes(&[r], Encoding::Ascii).unwrap_err();
+    assert!(e.to_string().contains("longer than 10"), "{e}");
+}
