@@ -175,6 +175,10 @@ fn binary_quirks_crlf_before_closing_and_wrong_byte_count() {
     padded.extend_from_slice(&[0u8; 8]);
     padded.extend_from_slice(b"    -1\n");
     assert_eq!(parse_uff(&padded, p()).unwrap().records[0], r);
+    // A byte count smaller than the data: count and type win again.
+    let mut short = text.replace("          48", "          40").into_bytes();
+    short.extend_from_slice(&clean[120..]);
+    assert_eq!(parse_uff(&short, p()).unwrap().records[0], r);
     // Junk where the closing -1 should be: refused with the byte offset.
     let mut junk = clean[..split].to_vec();
     junk.extend_from_slice(b"xx    -1\n");
