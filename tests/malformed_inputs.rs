@@ -191,7 +191,7 @@ fn uff_data_records() {
     assert!(e.contains("no closing"), "{e}");
     let psd = uff58(9, R7, DATA);
     let e = convert("uff_psd_only", "p.uff", psd.as_bytes(), "o.csv");
-    assert!(e.contains("no time response"), "{e}");
+    assert!(e.contains("neither an FRF"), "{e}");
     // Two outputs, one input, one pair missing.
     let two = format!("{}{}", uff58(4, R7, DATA), uff58(4, R7, DATA));
     let e = convert("uff_dup_pair", "dp.uff", two.as_bytes(), "o.csv");

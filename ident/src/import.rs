@@ -164,17 +164,25 @@ pub fn read_data(path: &Path, format: Format, opts: &RecordOptions) -> Result<Da
         }
         Format::Uff => {
             let f = uff::read_uff(path)?;
-            if f.records
-                .iter()
-                .any(|r| r.function == uff::FunctionType::Frf)
-            {
+            let has = |t| f.records.iter().any(|r| r.function == t);
+            if has(uff::FunctionType::Frf) {
                 uff::frf_from_records(&f.records)
                     .map(Data::Frf)
                     .map_err(content(path))
-            } else {
+            } else if has(uff::FunctionType::Time) {
                 uff::record_from_records(&f.records)
                     .map(Data::Record)
                     .map_err(content(path))
+            } else {
+                let codes: Vec<String> = f
+                    .records
+                    .iter()
+                    .map(|r| r.function.code().to_string())
+                    .collect();
+                Err(content(path)(format!(
+                    "neither an FRF (function type 4) nor a time response (type 1) among the datasets 58 (function types: {})",
+                    codes.join(", ")
+                )))
             }
         }
         _ => read_record(path, Format::Mat, opts).map(Data::Record),
