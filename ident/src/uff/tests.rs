@@ -175,6 +175,10 @@ fn binary_quirks_crlf_before_closing_and_wrong_byte_count() {
     padded.extend_from_slice(&[0u8; 8]);
     padded.extend_from_slice(b"    -1\n");
     assert_eq!(parse_uff(&padded, p()).unwrap().records[0], r);
+    // A byte count smaller than the data: count and type win again.
+    let mut short = text.replace("          48", "          40").into_bytes();
+    short.extend_from_slice(&clean[120..]);
+    assert_eq!(parse_uff(&short, p()).unwrap().records[0], r);
     // Junk where the closing -1 should be: refused with the byte offset.
     let mut junk = clean[..split].to_vec();
     junk.extend_from_slice(b"xx    -1\n");
@@ -222,4 +226,14 @@ fn refuses_bad_headers_and_impossible_sizes() {
     assert!(matches!(e, UffError::NoFunctions { .. }), "{e}");
     let e = parse_uff(&good.as_bytes()[..good.len() - 20], p()).unwrap_err();
     assert!(e.to_string().contains("closing `-1`"), "{e}");
+}
+
+#[test]
+fn writer_refuses_what_uff58_cannot_hold() {
+    let mut r = frf_record(Precision::Single, Abscissa::Uneven(vec![1.0]), 2);
+    assert!(uff_bytes(std::slice::from_ref(&r), Encoding::Binary).is_err());
+    r.response.entity = "eleven_char".into();
+    r.abscissa = Abscissa::Uneven(vec![1.0, 2.0]);
+    let e = uff_bytes(&[r], Encoding::Ascii).unwrap_err();
+    assert!(e.to_string().contains("longer than 10"), "{e}");
 }
