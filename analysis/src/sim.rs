@@ -241,7 +241,7 @@ fn add_mul(out: &mut [f64], m: &[f64], v: &[f64]) {
 pub struct ClosedLoop {
     setup: Setup,
     ts: f64,
-    output_names: Vec<String>,
+    nstates: usize,
     a: Vec<f64>,
     bu: Vec<f64>,
     bw: Vec<f64>,
@@ -320,7 +320,7 @@ impl ClosedLoop {
         let states: Vec<usize> = (0..plant.nstates()).collect();
         Ok(Self {
             ts,
-            output_names: setup.measured.clone(),
+            nstates: plant.nstates(),
             a: block(plant.a(), &states, &states),
             bu: block(plant.b(), &states, &act),
             bw: block(plant.b(), &states, &dist),
@@ -404,7 +404,7 @@ impl ClosedLoop {
         let steps = self.check(controller, disturbance)?;
         let s = &self.setup;
         let (n, mu, mw, p) = (
-            self.a.len().isqrt(),
+            self.nstates,
             s.actuators.len(),
             s.disturbances.len(),
             s.measured.len(),
@@ -505,7 +505,7 @@ impl ClosedLoop {
         for (name, data) in s.actuators.iter().zip(rec_u) {
             push(format!("{name}_cmd"), Role::Command, data);
         }
-        for (name, data) in self.output_names.iter().zip(rec_y) {
+        for (name, data) in s.measured.iter().zip(rec_y) {
             push(name.clone(), Role::Output, data);
         }
         push("output_error".into(), Role::OutputError, rec_err);

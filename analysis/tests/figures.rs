@@ -295,3 +295,40 @@ fn mismatched_data_is_an_error() {
     .unwrap_err();
     assert!(err.to_string().contains("bad"));
 }
+
+#[test]
+fn frf_figure_single_panel_several_controllers() {
+    let freqs: Vec<f64> = (1..=6400).map(|k| k as f64 * 0.125).collect();
+    let names = ["open loop", "MPC", "MPC + DRC", "PID", "LQG"];
+    let damping = [1.0, 0.3, 0.25, 0.6, 0.4];
+    let responses: Vec<Vec<Complex64>> = damping
+        .iter()
+        .map(|&g| {
+            freqs
+                .iter()
+                .map(|&f| beam(f, 0, 1.0 + 0.02 * (1.0 - g)) * g.powf(0.5 + f / 800.0))
+                .collect()
+        })
+        .collect();
+    let curves = names
+        .iter()
+        .zip(&responses)
+        .enumerate()
+        .map(|(i, (name, h))| FrfCurve {
+            name,
+            style: Style::nth(i),
+            freq_hz: &freqs,
+            response: h,
+        })
+        .collect();
+    let fig = frf_figure(
+        "Closed-loop FRF, shaker to velocity",
+        "Magnitude (dB re 1 m/s/N)",
+        &[FrfPanel {
+            title: "Disturbance input",
+            curves,
+        }],
+    )
+    .unwrap();
+    check(&fig, "frf_closed_loop", &["MPC + DRC", "LQG"]);
+}
