@@ -3,3 +3,5 @@
 //! Every controller implements [`controller::Controller`], whose online `step` allocates nothing.
 
 pub mod controller;
+pub mod internal_model;
+pub mod laguerre;
