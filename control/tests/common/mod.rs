@@ -1,6 +1,8 @@
 //! Shared helpers of the avc-control integration tests: the Appendix A models and the reference.
 #![allow(dead_code)]
 
+pub mod loop_sim;
+
 use avc_control::internal_model::{AugmentedSystem, InternalModel, ModeSelection};
 use avc_ident::discretize::{c2d, Method};
 use avc_ident::lti::StateSpace;
