@@ -177,3 +177,35 @@ fn reset_restarts_the_controller() {
     }
     assert!(ctl.telemetry().disturbance_estimate.is_some());
 }
+
+/// The design JSON (ARCHITECTURE.md "Design JSON") carries what `avc design` reports.
+#[test]
+fn design_json_has_the_documented_fields() {
+    let d = full_design(&DesignConfig::default());
+    let j: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
+    assert_eq!(j["mpc"]["decision_variables"], 10);
+    assert_eq!(j["mpc"]["conventional_decision_variables"], 40);
+    assert_eq!(j["gamma"]["modes"][0], "osc103.86");
+    assert_eq!(j["augmented"]["a"].as_array().unwrap().len(), 8);
+    assert_eq!(
+        j["mpc"]["closed_loop_eigenvalues"][0]
+            .as_array()
+            .unwrap()
+            .len(),
+        2
+    );
+    assert_eq!(
+        j["lqr"]["closed_loop_eigenvalues"]
+            .as_array()
+            .unwrap()
+            .len(),
+        8
+    );
+    assert_eq!(j["kalman"]["predictor_gain"].as_array().unwrap().len(), 8);
+    assert_eq!(j["constraints"]["horizon"], 1);
+    assert_eq!(j["settings"]["mpc"]["basis"], "unscaled");
+    let rho = j["full_loop_spectral_radius"].as_f64().unwrap();
+    assert!((rho - 0.999310238).abs() < 1e-8);
+    // deterministic bytes
+    assert_eq!(d.to_json(), full_design(&DesignConfig::default()).to_json());
+}

@@ -217,3 +217,59 @@ fn rate_rows_difference_the_amplitude_rows() {
         assert!((c.m[(14, col)] - (c.mu[(2, col)] - c.mu[(0, col)])).abs() < 1e-12);
     }
 }
+
+/// Hildreth on the reference's MPC instances built from this crate's design: the first-move
+/// problems (active constraints) agree with the certified optimum; the horizon-constrained one
+/// (rows growing like beta^j) is flagged as not converged instead of returning a silent answer.
+#[test]
+fn hildreth_on_reference_mpc_instances() {
+    use avc_control::qp::{Hildreth, HildrethSettings, QpStatus};
+    let r = reference();
+    for (key, name, nc) in [
+        ("mpc_osc103.86_scaled_Nc1", "osc103.86", 1),
+        ("mpc_full_scaled_Nc1", "full", 1),
+        ("mpc_osc103.86_scaled_Nc20", "osc103.86", 20),
+    ] {
+        let inst = &r["hildreth"][key];
+        let aug = augmented(name);
+        let d = MpcDesign::new(&aug, &MpcSettings::paper_literal()).unwrap();
+        let c = InputConstraints::new(
+            &d,
+            &aug.gamma,
+            &ConstraintSettings {
+                horizon: nc,
+                ..ConstraintSettings::default()
+            },
+        )
+        .unwrap();
+        let upast = vec(&inst["upast"]);
+        let mut b = vec![0.0; c.nrows()];
+        c.fill_bounds(&upast, &[0.0, 0.0], &mut b);
+        let x0 = vec(&inst["X0"]);
+        let f: Vec<f64> = (0..d.psi.nrows())
+            .map(|i| (0..x0.len()).map(|j| d.psi[(i, j)] * x0[j]).sum())
+            .collect();
+        let settings = HildrethSettings {
+            max_sweeps: 2000,
+            ..HildrethSettings::default()
+        };
+        let mut qp = Hildreth::new(&d.omega, &c.m, settings).unwrap();
+        let sol = qp.solve(&f, &b).unwrap();
+        let exact = vec(&inst["exact_x"]);
+        let err = sol
+            .x
+            .iter()
+            .zip(&exact)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        if nc == 1 {
+            assert_eq!(sol.status, QpStatus::Solved, "{key}");
+            let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let tol = if name == "full" { 1e-6 } else { 1e-8 };
+            assert!(err < tol * scale.max(1.0), "{key}: {err:e}");
+            assert!(sol.sweeps < 20, "{key}: {} sweeps", sol.sweeps);
+        } else {
+            assert_eq!(sol.status, QpStatus::NotConverged, "{key}");
+        }
+    }
+}

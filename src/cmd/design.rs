@@ -152,3 +152,23 @@ fn time_steps(
     let worst = times.last().copied().unwrap_or(0.0);
     Ok((at(0.5), at(0.99), worst))
 }
+
+#[cfg(test)]
+mod tests {
+    use avc_control::design::DesignConfig;
+    use avc_control::mpc::design::LaguerreBasis;
+
+    #[test]
+    fn config_toml_overrides_only_what_it_names() {
+        let c: DesignConfig = toml::from_str(
+            "internal_model = \"full\"\n[mpc]\nbasis = \"scaled\"\n[constraints]\nhorizon = 20\n",
+        )
+        .unwrap();
+        assert_eq!(c.internal_model, "full");
+        assert_eq!(c.mpc.basis, LaguerreBasis::Scaled);
+        assert_eq!(c.mpc.horizon, 20);
+        assert_eq!(c.constraints.horizon, 20);
+        assert_eq!(c.constraints.umax, vec![200.0]);
+        assert!(toml::from_str::<DesignConfig>("[mpc]\nhorizn = 3\n").is_err());
+    }
+}
