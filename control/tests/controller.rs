@@ -1,13 +1,13 @@
 //! The online repetitive MPC against the linear closed loop and the reference simulation.
-mod common;
+mod mpc_common;
 
 use avc_control::controller::Controller;
 use avc_control::design::{full_loop_matrix, DesignConfig, ObserverSettings};
 use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions};
 use avc_control::mpc::design::MpcSettings;
-use common::loop_sim::*;
-use common::*;
 use faer::Mat;
+use mpc_common::loop_sim::*;
+use mpc_common::*;
 
 fn literal_config(internal_model: &str) -> DesignConfig {
     DesignConfig {

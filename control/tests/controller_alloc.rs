@@ -1,10 +1,10 @@
 //! The controller step allocates nothing on the heap (a counting global allocator).
-mod common;
+mod mpc_common;
 
 use avc_control::controller::Controller;
 use avc_control::design::DesignConfig;
 use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions};
-use common::loop_sim::*;
+use mpc_common::loop_sim::*;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};

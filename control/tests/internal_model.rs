@@ -1,13 +1,13 @@
 //! Gamma(q^-1), the augmented system of eq. (6) and its checks against the reference.
-mod common;
+mod mpc_common;
 
 use avc_control::internal_model::{
     generator_modes, AugmentedSystem, InternalModel, InternalModelError, ModeSelection,
 };
 use avc_ident::discretize::expm;
 use avc_ident::lti::{Domain, StateSpace};
-use common::*;
 use faer::Mat;
+use mpc_common::*;
 
 #[test]
 fn zoh_matches_reference() {

@@ -1,8 +1,8 @@
 //! Wang's Laguerre network against the reference (lagd) and eq. (15).
-mod common;
+mod mpc_common;
 
 use avc_control::laguerre::{Laguerre, LaguerreError};
-use common::*;
+use mpc_common::*;
 
 #[test]
 fn network_matches_wang_lagd() {

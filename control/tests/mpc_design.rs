@@ -1,12 +1,12 @@
 //! The gamma-LQR and the Laguerre MPC of eq. (16-18) against the reference (designs.*, sweep.*).
-mod common;
+mod mpc_common;
 
 use avc_control::mpc::constraints::{ConstraintSettings, InputConstraints};
 use avc_control::mpc::design::{
     max_matched_distance, LaguerreBasis, MpcDesign, MpcSettings, RlForm,
 };
-use common::*;
 use faer::Mat;
+use mpc_common::*;
 
 fn settings(basis: LaguerreBasis, r_form: RlForm) -> MpcSettings {
     MpcSettings {

@@ -1,95 +1,120 @@
-//! Shared helpers of the avc-control integration tests: the Appendix A models and the reference.
-#![allow(dead_code)]
+//! Shared test fixtures: the reference subset in `tests/data/control_core_reference.json`
+//! and the paper's augmented system (eq. 6) built from it.
+#![allow(dead_code)] // each integration test uses a different part of the fixtures
 
-pub mod loop_sim;
-
-use avc_control::internal_model::{AugmentedSystem, InternalModel, ModeSelection};
-use avc_ident::discretize::{c2d, Method};
-use avc_ident::lti::StateSpace;
-use avc_ident::model_io::read_model;
 use faer::Mat;
 use num_complex::Complex64;
 use serde_json::Value;
-use std::path::PathBuf;
 
-pub const TS: f64 = 500e-6;
-
-fn dataset(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../datasets/appendix_a")
-        .join(name)
-}
-
-/// `tests/data/mpc_reference.json` (see tests/data/README.md).
 pub fn reference() -> Value {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/mpc_reference.json");
-    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    let text = include_str!("../data/control_core_reference.json");
+    serde_json::from_str(text).expect("reference JSON parses")
 }
 
-/// The Appendix A plant discretised (ZOH, 500 us) with all three inputs.
-pub fn plant_with_disturbance() -> StateSpace {
-    c2d(
-        &read_model(&dataset("plant.json")).unwrap(),
-        TS,
-        Method::Zoh,
-    )
-    .unwrap()
-}
-
-/// The discrete plant from the control inputs only.
-pub fn plant() -> StateSpace {
-    plant_with_disturbance()
-        .select(&["piezo1", "piezo2"], &["ldv"])
-        .unwrap()
-}
-
-pub fn disturbance() -> StateSpace {
-    read_model(&dataset("disturbance.json")).unwrap()
-}
-
-pub fn internal_model(sel: &str) -> InternalModel {
-    InternalModel::from_generator(&disturbance(), TS, &ModeSelection::parse(sel).unwrap()).unwrap()
-}
-
-pub fn augmented(sel: &str) -> AugmentedSystem {
-    AugmentedSystem::new(&plant(), internal_model(sel)).unwrap()
-}
-
-pub fn mat(v: &Value) -> Mat<f64> {
-    let rows = v.as_array().unwrap();
-    let r = rows.len();
-    let c = rows[0].as_array().unwrap().len();
-    Mat::from_fn(r, c, |i, j| rows[i][j].as_f64().unwrap())
-}
-
-pub fn vec(v: &Value) -> Vec<f64> {
+pub fn vec_of(v: &Value) -> Vec<f64> {
     v.as_array()
-        .unwrap()
+        .expect("array")
         .iter()
-        .map(|x| x.as_f64().unwrap())
+        .map(|x| x.as_f64().expect("number"))
         .collect()
 }
 
-/// `{"re": [...], "im": [...]}` as complex numbers.
-pub fn complex(v: &Value) -> Vec<Complex64> {
-    vec(&v["re"])
-        .into_iter()
-        .zip(vec(&v["im"]))
+pub fn mat_of(v: &Value) -> Mat<f64> {
+    let rows: Vec<Vec<f64>> = v.as_array().expect("rows").iter().map(vec_of).collect();
+    Mat::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
+}
+
+pub fn complex_of(v: &Value) -> Vec<Complex64> {
+    let re = vec_of(&v["re"]);
+    let im = vec_of(&v["im"]);
+    re.into_iter()
+        .zip(im)
         .map(|(r, i)| Complex64::new(r, i))
         .collect()
 }
 
-pub fn max_abs_diff(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
-    assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()));
-    let mut d: f64 = 0.0;
-    for i in 0..a.nrows() {
-        for j in 0..a.ncols() {
-            d = d.max((a[(i, j)] - b[(i, j)]).abs());
-        }
-    }
-    d
+/// The augmented system of the paper's eq. (6) for `x(k+1) = A x + B u`, `y = C x` and
+/// `Gamma(q^-1) = 1 + sum alpha_i q^-i` (`gamma = [1, alpha_1, ..., alpha_nw]`):
+/// `X = [x_f; y(k-1); ...; y(k-nw)]`.
+pub struct Augmented {
+    pub a: Mat<f64>,
+    pub b: Mat<f64>,
+    pub c: Mat<f64>,
 }
 
-pub fn max_abs(a: &Mat<f64>) -> f64 {
-    max_abs_diff(a, &Mat::zeros(a.nrows(), a.ncols()))
+pub fn augmented(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, gamma: &[f64]) -> Augmented {
+    let n = a.nrows();
+    let m = b.ncols();
+    let p = c.nrows();
+    let nw = gamma.len() - 1;
+    let na = n + p * nw;
+    let mut aa = Mat::<f64>::zeros(na, na);
+    let mut ca = Mat::<f64>::zeros(p, na);
+    for i in 0..n {
+        for j in 0..n {
+            aa[(i, j)] = a[(i, j)];
+        }
+    }
+    for r in 0..p {
+        for j in 0..n {
+            aa[(n + r, j)] = c[(r, j)];
+            ca[(r, j)] = c[(r, j)];
+        }
+        for (l, alpha) in gamma[1..].iter().enumerate() {
+            aa[(n + r, n + l * p + r)] = -alpha;
+            ca[(r, n + l * p + r)] = -alpha;
+        }
+    }
+    for l in 1..nw {
+        for r in 0..p {
+            aa[(n + l * p + r, n + (l - 1) * p + r)] = 1.0;
+        }
+    }
+    let mut ba = Mat::<f64>::zeros(na, m);
+    for i in 0..n {
+        for j in 0..m {
+            ba[(i, j)] = b[(i, j)];
+        }
+    }
+    Augmented {
+        a: aa,
+        b: ba,
+        c: ca,
+    }
+}
+
+/// The paper's design model (Appendix A, ZOH at 500 us) augmented with the named internal model.
+pub fn paper_augmented(reference: &Value, internal_model: &str) -> Augmented {
+    let model = &reference["model"];
+    augmented(
+        &mat_of(&model["Ad"]),
+        &mat_of(&model["Bd"]),
+        &mat_of(&model["Cd"]),
+        &vec_of(&reference["gamma"][internal_model]),
+    )
+}
+
+/// `||X - Y||_F / ||Y||_F`.
+pub fn rel_err(x: &Mat<f64>, y: &Mat<f64>) -> f64 {
+    (x - y).norm_l2() / y.norm_l2()
+}
+
+/// Largest distance between two eigenvalue sets, matched greedily (each reference value to the
+/// nearest unused computed one).
+pub fn eig_distance(computed: &[Complex64], reference: &[Complex64]) -> f64 {
+    assert_eq!(computed.len(), reference.len());
+    let mut used = vec![false; computed.len()];
+    let mut worst = 0.0f64;
+    for r in reference {
+        let (idx, d) = computed
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !used[*i])
+            .map(|(i, c)| (i, (c - r).norm()))
+            .min_by(|x, y| x.1.partial_cmp(&y.1).unwrap())
+            .unwrap();
+        used[idx] = true;
+        worst = worst.max(d);
+    }
+    worst
 }
