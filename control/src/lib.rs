@@ -4,6 +4,10 @@
 //! - [`kalman`]: the Kalman filter of the paper's eq. (8): time-varying and steady gains, observer;
 //! - [`qp`]: Hildreth's QP (Wang 2009) with a relative stopping rule and warm start;
 //! - [`rls`]: the RLS disturbance estimator and feed-forward of the paper's section 2.6;
+//! - [`internal_model`]: Gamma(q^-1) from the disturbance generator and the augmented system (eq. 6);
+//! - [`laguerre`]: Wang's discrete Laguerre networks (eq. 13-15);
+//! - [`mpc`]: the repetitive Laguerre MPC: offline design, input constraints, online controller;
+//! - [`design`]: the complete design of `avc design` and its JSON;
 //! - [`lqg`], [`pid`]: the baseline controllers of issue 7;
 //! - [`check`]: the shared [`check::MatrixError`] for malformed matrix arguments;
 //! - [`controller`]: the real-time [`controller::Controller`] trait.
@@ -12,8 +16,12 @@
 
 pub mod check;
 pub mod controller;
+pub mod design;
+pub mod internal_model;
 pub mod kalman;
+pub mod laguerre;
 pub mod lqg;
+pub mod mpc;
 pub mod pid;
 pub mod qp;
 pub mod riccati;
