@@ -4,7 +4,8 @@
 //! - [`discretize`]: ZOH (Van Loan) and Tustin discretisation, the matrix exponential;
 //! - [`modal`]: real modal (block-diagonal) form after Gawronski;
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
-//! - [`fsio`]: atomic output files.
+//! - [`fsio`]: atomic output files;
+//! - [`subspace`]: frequency-domain subspace identification (McKelvey, Akçay & Ljung 1996).
 
 pub mod discretize;
 pub mod freqresp;
@@ -13,3 +14,4 @@ pub mod linalg;
 pub mod lti;
 pub mod modal;
 pub mod model_io;
+pub mod subspace;
