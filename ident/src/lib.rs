@@ -6,12 +6,19 @@
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
 //! - [`fsio`]: atomic output files;
 //! - [`subspace`]: frequency-domain subspace identification (McKelvey, Akçay & Ljung 1996).
+//! - [`record`]: the [`record::TimeRecord`] and its CSV file;
+//! - [`frf`]: the [`frf::Frf`] type and the FRF CSV file;
+//! - [`table`]: the numeric CSV layer both files share;
+//! - [`fsio`]: atomic output files.
 
 pub mod discretize;
 pub mod freqresp;
+pub mod frf;
 pub mod fsio;
 pub mod linalg;
 pub mod lti;
 pub mod modal;
 pub mod model_io;
 pub mod subspace;
+pub mod record;
+pub mod table;
