@@ -20,6 +20,7 @@ struct Cli {
 enum Command {
     Inspect(cmd::inspect::Args),
     C2d(cmd::c2d::Args),
+    Identify(cmd::identify::Args),
 }
 
 fn main() -> ExitCode {
@@ -27,6 +28,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Inspect(a) => cmd::inspect::run(a),
         Command::C2d(a) => cmd::c2d::run(a),
+        Command::Identify(a) => cmd::identify::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -19,6 +19,6 @@ pub mod linalg;
 pub mod lti;
 pub mod modal;
 pub mod model_io;
-pub mod subspace;
 pub mod record;
+pub mod subspace;
 pub mod table;

@@ -12,7 +12,6 @@ use avc_ident::subspace::{
 use faer::Mat;
 use num_complex::Complex64;
 use serde_json::Value;
-use std::f64::consts::PI;
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
 
@@ -102,7 +101,7 @@ fn check_case(
     let ref_order = case["order_largest_gap_reltol0.1"].as_u64().unwrap() as usize;
     let listed = case["sv"].as_array().unwrap().len();
     assert_eq!(
-        select_order(&id.singular_values[..listed], DEFAULT_REL_TOL),
+        select_order(&id.singular_values[..listed], DEFAULT_REL_TOL, id.floor),
         Some(ref_order),
         "{name}: order rule"
     );
@@ -314,7 +313,8 @@ fn d1_beam_truncated_plant() {
         let id = identify_continuous(&data, &ct_opts(6, 24, ft)).unwrap();
         // Modes 4-8 are truncated, so this is a noisy-like case: compare with the reference.
         check_case(name, &id, &g, &f, 1e-8, false);
-        check_sv(name, &id, 0.0, 1e-8);
+        // Exact data: the tail below 1e-6 sigma_1 is round-off dominated.
+        check_sv(name, &id, 1e-6, 1e-8);
     }
 }
 
@@ -327,7 +327,6 @@ fn mimo_case(name: &str, prefix: &str, pole_tol: f64, exact: bool) {
         weights: None,
     };
     let id = identify_continuous(&data, &ct_opts(8, 32, Feedthrough::Estimate)).unwrap();
-    assert!((2.0 * PI * 500.0 / 3.0 - 1047.1975511965977f64).abs() < 1e-9);
     check_case(name, &id, &truth, &f, pole_tol, exact);
     check_sv(name, &id, if exact { 1e-12 } else { 0.0 }, 1e-8);
 }
@@ -437,4 +436,45 @@ fn auto_order_on_noisy_cases() {
         let id = identify_continuous(&data, &auto(q, ft)).unwrap();
         assert_eq!(id.order, expected, "{file}");
     }
+}
+
+/// D2: Welch H1 (K = 60) of the beam, lines 1..6400 (0.125..800 Hz), n = 10, q = 48; velocity
+/// with D = 0, acceleration with D free. Compared with the reference's error against the data.
+#[test]
+fn d2_beam_welch_h1() {
+    for (name, prefix, ft) in [
+        ("D2_beam_H1v_n10_6400lines", "V", Feedthrough::Zero),
+        ("D2_beam_H1a_n10_6400lines", "A", Feedthrough::Estimate),
+    ] {
+        let (f, g) = load_frf("welch_full60_h1_trimmed.csv", prefix, 1, 1);
+        let (f, g) = (&f[1..], &g[1..]);
+        let data = FrfData {
+            freqs_hz: f,
+            g,
+            weights: None,
+        };
+        let id = identify_continuous(&data, &ct_opts(10, 48, ft)).unwrap();
+        let r = reference();
+        let d = pole_distance(&id.model, &ref_poles(&r[name]));
+        assert!(d < 1e-8, "{name}: pole distance {d:e}");
+        let err = relative_errors(g, &id.model.freqresp(f).unwrap()).overall;
+        let ref_err = r[name]["rel_frf_err_vs_data"].as_f64().unwrap();
+        assert!(rel(err, ref_err) < 1e-6, "{name}: {err:e} vs {ref_err:e}");
+        println!("{name}: pole distance {d:.2e}, FRF error vs data {err:.4e}");
+    }
+}
+
+/// D3: multi-reference H1 (V1, V2, F -> v_tip), lines 1..2000 (0.125..250 Hz), n = 6, D = 0.
+#[test]
+fn d3_beam_multireference_h1() {
+    let name = "D3_beam_plant6_from_multiref_H1_0_250Hz";
+    let (f, g) = load_frf("welch_mimo_full60_h1.csv", "H1_", 1, 3);
+    let (_, truth) = load_frf("welch_mimo_full60_h1.csv", "G", 1, 3);
+    let data = FrfData {
+        freqs_hz: &f[1..],
+        g: &g[1..],
+        weights: None,
+    };
+    let id = identify_continuous(&data, &ct_opts(6, 24, Feedthrough::Zero)).unwrap();
+    check_case(name, &id, &truth[1..], &f[1..], 1e-8, false);
 }

@@ -1,6 +1,7 @@
 //! One module per subcommand; each exposes `Args` (clap) and `run(Args) -> CmdResult`.
 
 pub mod c2d;
+pub mod identify;
 pub mod inspect;
 
 /// Every subcommand returns this; `main` prints the error on one line and exits 2.

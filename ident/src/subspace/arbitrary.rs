@@ -21,6 +21,8 @@ pub struct Subspace {
     /// `q p x q p`, orthonormal columns; the first n span the estimate of `range(O_q)`.
     pub basis: Mat<f64>,
     pub singular_values: Vec<f64>,
+    /// Relative round-off level of the singular values ([`super::order::round_off_floor`]).
+    pub floor: f64,
 }
 
 /// The real-form transpose `[𝒲; 𝒢]^T` (`2 N m` rows), line k's rows scaled by its weight.
@@ -69,6 +71,7 @@ pub fn signal_subspace(
     let t = stacked_transpose(z, data, q, keep_d);
     let p = data.noutputs();
     let k0 = t.ncols() - q * p;
+    let floor = super::order::round_off_floor(t.nrows(), t.ncols());
     let qr = t.qr();
     let r = qr.thin_R();
     let r22 = r.get(k0.., k0..).to_owned();
@@ -79,5 +82,6 @@ pub fn signal_subspace(
     Ok(Subspace {
         basis: svd.V().to_owned(),
         singular_values: (0..s.nrows()).map(|i| s[i]).collect(),
+        floor,
     })
 }

@@ -101,5 +101,6 @@ pub fn signal_subspace(
     Ok(Subspace {
         basis,
         singular_values: (0..s.nrows()).map(|i| s[i]).collect(),
+        floor: super::order::round_off_floor(ht.nrows(), ht.ncols()),
     })
 }

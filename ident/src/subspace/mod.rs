@@ -184,6 +184,8 @@ pub struct Identified {
     pub model: StateSpace,
     /// Singular values of the subspace step (`L22` or the block Hankel matrix), decreasing.
     pub singular_values: Vec<f64>,
+    /// Their relative round-off level ([`order::round_off_floor`]).
+    pub floor: f64,
     /// The order used.
     pub order: usize,
     /// The block rows used.
@@ -363,19 +365,27 @@ fn check_order_for_q(n: usize, q: usize, p: usize) -> Result<(), SubspaceError> 
 }
 
 /// The order from the options and the singular values; a fixed order must be supported by the
-/// numerical rank (`sigma_n > len * eps * sigma_1`).
-fn resolve_order(order: Order, sv: &[f64], q: usize, p: usize) -> Result<usize, SubspaceError> {
+/// numerical rank (`sigma_n` above the round-off floor of the data matrix).
+fn resolve_order(
+    order: Order,
+    sub: &arbitrary::Subspace,
+    q: usize,
+    p: usize,
+) -> Result<usize, SubspaceError> {
+    let sv = &sub.singular_values;
     let n = match order {
         Order::Fixed(n) => n,
         Order::Auto { rel_tol } => {
-            order::select_order(sv, rel_tol).ok_or_else(|| SubspaceError::OrderTooHigh {
-                order: 0,
-                reason: "no singular value gap below rel_tol * sigma_1".into(),
-            })?
+            order::select_order(&sv[..order::candidates(sv.len())], rel_tol, sub.floor).ok_or_else(
+                || SubspaceError::OrderTooHigh {
+                    order: 0,
+                    reason: "no singular value gap below rel_tol * sigma_1".into(),
+                },
+            )?
         }
     };
     check_order_for_q(n, q, p)?;
-    let rank = order::numerical_rank(sv);
+    let rank = order::numerical_rank(sv, sub.floor);
     if n > rank {
         return Err(SubspaceError::OrderTooHigh {
             order: n,
@@ -482,7 +492,7 @@ pub fn identify_discrete(
         .collect();
     let keep_d = opts.feedthrough == Feedthrough::Estimate;
     let sub = arbitrary::signal_subspace(&z, data, q, keep_d)?;
-    let n = resolve_order(opts.order, &sub.singular_values, q, data.noutputs())?;
+    let n = resolve_order(opts.order, &sub, q, data.noutputs())?;
     let (a, c) = shift::a_and_c(&sub.basis, n, data.noutputs(), opts.stability)?;
     let fitted = finish(
         Domain::Discrete { ts },
@@ -495,6 +505,7 @@ pub fn identify_discrete(
     )?;
     Ok(Identified {
         model: fitted.model,
+        floor: sub.floor,
         singular_values: sub.singular_values,
         order: n,
         q,
@@ -546,7 +557,7 @@ pub fn identify_equidistant(
         });
     }
     let sub = idft::signal_subspace(data.g, q, r)?;
-    let n = resolve_order(opts.order, &sub.singular_values, q, data.noutputs())?;
+    let n = resolve_order(opts.order, &sub, q, data.noutputs())?;
     let (a, c) = shift::a_and_c(&sub.basis, n, data.noutputs(), opts.stability)?;
     let z: Vec<Complex64> = omegas
         .iter()
@@ -564,6 +575,7 @@ pub fn identify_equidistant(
     let fitted = finish(Domain::Discrete { ts }, a, c, &z, data, &w, opts)?;
     Ok(Identified {
         model: fitted.model,
+        floor: sub.floor,
         singular_values: sub.singular_values,
         order: n,
         q,
@@ -606,7 +618,7 @@ pub fn identify_continuous(
         .map(|&f| bilinear::z_of_omega(2.0 * PI * f, alpha))
         .collect();
     let sub = arbitrary::signal_subspace(&z, data, q, true)?;
-    let n = resolve_order(common.order, &sub.singular_values, q, data.noutputs())?;
+    let n = resolve_order(common.order, &sub, q, data.noutputs())?;
     let (ad, cd) = shift::a_and_c(&sub.basis, n, data.noutputs(), common.stability)?;
     let (a, c) = bilinear::to_continuous(&ad, &cd, alpha)?;
     let s: Vec<Complex64> = data
@@ -625,6 +637,7 @@ pub fn identify_continuous(
     )?;
     Ok(Identified {
         model: fitted.model,
+        floor: sub.floor,
         singular_values: sub.singular_values,
         order: n,
         q,

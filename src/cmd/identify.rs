@@ -1,0 +1,270 @@
+//! `avc identify`: a state-space model from an FRF by frequency-domain subspace identification.
+
+use super::CmdResult;
+use avc_ident::frf::{read_frf, Frf};
+use avc_ident::lti::StateSpace;
+use avc_ident::modal::modal_form;
+use avc_ident::model_io::write_model;
+use avc_ident::subspace::fit::{fit_report, to_db};
+use avc_ident::subspace::order::DEFAULT_REL_TOL;
+use avc_ident::subspace::{
+    identify_continuous, identify_discrete, identify_equidistant, is_full_nyquist_grid,
+    ContinuousOptions, Feedthrough, FrfData, Identified, Options, Order, Stability,
+};
+use std::path::PathBuf;
+
+/// Identify a state-space model from an FRF (McKelvey–Akçay–Ljung subspace method).
+///
+/// Prints the singular values, the modes (Hz, damping %) and the fit per channel; writes the
+/// model JSON in real modal form with the FRF's channel names.
+///
+/// Example: `avc identify --frf plant_frf.csv --order 6 --fmax 250 --inputs piezo1,piezo2,shaker
+/// --d-zero -o plant.json`
+#[derive(clap::Args)]
+pub struct Args {
+    /// FRF CSV (ARCHITECTURE.md "FRF CSV").
+    #[arg(long)]
+    frf: PathBuf,
+    /// Model order, or `auto` (largest singular-value gap below rel. 0.1 of sigma_1).
+    #[arg(long, value_parser = parse_order)]
+    order: Order,
+    /// Lowest frequency used, Hz.
+    #[arg(long, default_value_t = 0.0)]
+    fmin: f64,
+    /// Highest frequency used, Hz (default: the whole FRF).
+    #[arg(long)]
+    fmax: Option<f64>,
+    /// continuous (bilinear map) or discrete (needs --ts).
+    #[arg(long, value_enum, default_value = "continuous")]
+    domain: DomainArg,
+    /// Sample time in seconds of a discrete model. On the full grid k/(2 M ts), k = 0..M, the
+    /// IDFT algorithm is used, otherwise the arbitrary-frequency one.
+    #[arg(long)]
+    ts: Option<f64>,
+    /// Inputs to use, comma-separated (default: all).
+    #[arg(long, value_delimiter = ',')]
+    inputs: Option<Vec<String>>,
+    /// Outputs to use, comma-separated (default: all).
+    #[arg(long, value_delimiter = ',')]
+    outputs: Option<Vec<String>>,
+    /// Block rows (default 4 n; 48 with --order auto).
+    #[arg(long)]
+    q: Option<usize>,
+    /// Bilinear scaling alpha in rad/s (continuous; default omega_max / 3).
+    #[arg(long)]
+    alpha: Option<f64>,
+    /// Fix D = 0 (in the final least squares only, see the bilinear pitfall).
+    #[arg(long)]
+    d_zero: bool,
+    /// Stability enforcement.
+    #[arg(long, value_enum, default_value = "reflect")]
+    stable: StableArg,
+    /// Frequency weighting: none, or coherence (mean coherence of the line's channels).
+    #[arg(long, value_enum, default_value = "none")]
+    weight: WeightArg,
+    /// Output model JSON.
+    #[arg(short, long)]
+    out: PathBuf,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum DomainArg {
+    Continuous,
+    Discrete,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum StableArg {
+    Reflect,
+    Shift,
+    None,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum WeightArg {
+    None,
+    Coherence,
+}
+
+fn parse_order(s: &str) -> Result<Order, String> {
+    if s == "auto" {
+        return Ok(Order::Auto {
+            rel_tol: DEFAULT_REL_TOL,
+        });
+    }
+    s.parse::<usize>()
+        .map(Order::Fixed)
+        .map_err(|_| format!("expected a positive integer or `auto`, found `{s}`"))
+}
+
+/// Per-line weights: the mean coherence of the line's channels, NaN as 0, clipped to [0, 1].
+fn coherence_weights(frf: &Frf) -> Result<Vec<f64>, String> {
+    let coh = frf
+        .coherence()
+        .ok_or("--weight coherence: the FRF file has no .coh columns")?;
+    Ok(coh
+        .iter()
+        .map(|c| {
+            let vals: Vec<f64> = c
+                .col_iter()
+                .flat_map(|col| col.iter().copied().collect::<Vec<_>>())
+                .collect();
+            let sum: f64 = vals
+                .iter()
+                .map(|&v| {
+                    if v.is_finite() {
+                        v.clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    }
+                })
+                .sum();
+            sum / vals.len() as f64
+        })
+        .collect())
+}
+
+fn selected(a: &Args, frf: Frf) -> Result<Frf, Box<dyn std::error::Error>> {
+    let inputs: Vec<String> = a.inputs.clone().unwrap_or_else(|| frf.inputs().to_vec());
+    let outputs: Vec<String> = a.outputs.clone().unwrap_or_else(|| frf.outputs().to_vec());
+    let iu: Vec<&str> = inputs.iter().map(String::as_str).collect();
+    let iy: Vec<&str> = outputs.iter().map(String::as_str).collect();
+    let frf = frf.select(&iu, &iy)?;
+    let fmax = a.fmax.unwrap_or(f64::INFINITY);
+    Ok(frf.band(a.fmin, fmax)?)
+}
+
+fn identify(
+    a: &Args,
+    frf: &Frf,
+    weights: Option<&[f64]>,
+) -> Result<Identified, Box<dyn std::error::Error>> {
+    let data = FrfData {
+        freqs_hz: frf.freqs_hz(),
+        g: frf.h(),
+        weights,
+    };
+    let common = Options {
+        order: a.order,
+        q: a.q,
+        feedthrough: if a.d_zero {
+            Feedthrough::Zero
+        } else {
+            Feedthrough::Estimate
+        },
+        stability: match a.stable {
+            StableArg::Reflect => Stability::Reflect,
+            StableArg::Shift => Stability::Shift,
+            StableArg::None => Stability::None,
+        },
+    };
+    let id = match (a.domain, a.ts) {
+        (DomainArg::Continuous, None) => {
+            println!("algorithm: continuous via the bilinear map + arbitrary-frequency subspace");
+            identify_continuous(
+                &data,
+                &ContinuousOptions {
+                    common,
+                    alpha: a.alpha,
+                },
+            )?
+        }
+        (DomainArg::Continuous, Some(_)) => {
+            return Err("--ts is only for --domain discrete".into());
+        }
+        (DomainArg::Discrete, None) => return Err("--domain discrete needs --ts".into()),
+        (DomainArg::Discrete, Some(ts)) => {
+            if a.alpha.is_some() {
+                return Err("--alpha is only for --domain continuous".into());
+            }
+            if weights.is_none() && is_full_nyquist_grid(frf.freqs_hz(), ts) {
+                println!("algorithm: discrete, equidistant grid (IDFT)");
+                identify_equidistant(&data, ts, None, &common)?
+            } else {
+                println!("algorithm: discrete, arbitrary frequencies");
+                identify_discrete(&data, ts, &common)?
+            }
+        }
+    };
+    Ok(id)
+}
+
+fn print_summary(id: &Identified, model: &StateSpace, frf: &Frf) -> CmdResult {
+    let s1 = id.singular_values[0];
+    let shown = id.singular_values.len().min(2 * id.order + 4);
+    println!(
+        "singular values (relative to sigma_1 = {s1:.4e}), q = {}:",
+        id.q
+    );
+    for (k, s) in id.singular_values[..shown].iter().enumerate() {
+        let mark = if k + 1 == id.order { "  <- order" } else { "" };
+        println!("  {:>3}  {:.4e}{mark}", k + 1, s / s1);
+    }
+    println!(
+        "order {} ({} pole(s) mirrored into the stable region)",
+        id.order, id.reflected
+    );
+    println!("modes:");
+    println!("  {:>12}  {:>10}  kind", "freq [Hz]", "damping %");
+    for md in model.modes()? {
+        println!(
+            "  {:>12.4}  {:>10.4}  {}",
+            md.freq_hz,
+            100.0 * md.zeta,
+            if md.real { "real" } else { "pair" }
+        );
+    }
+    let fit = fit_report(model, frf.freqs_hz(), frf.h())?;
+    println!(
+        "fit (relative FRF error over {} lines, {}..{} Hz):",
+        frf.nfreqs(),
+        frf.freqs_hz()[0],
+        frf.freqs_hz()[frf.nfreqs() - 1]
+    );
+    for (i, y) in frf.outputs().iter().enumerate() {
+        for (j, u) in frf.inputs().iter().enumerate() {
+            let e = fit.per_channel[(i, j)];
+            println!("  {y}/{u}: {e:.4e} ({:.1} dB)", to_db(e));
+        }
+    }
+    println!(
+        "  overall: {:.4e} ({:.1} dB)",
+        fit.overall,
+        to_db(fit.overall)
+    );
+    Ok(())
+}
+
+pub fn run(a: Args) -> CmdResult {
+    avc_ident::fsio::ensure_not_input(&a.out, &[&a.frf])?;
+    let frf = selected(&a, read_frf(&a.frf)?)?;
+    for w in frf.coherence_warnings() {
+        println!("warning: {}: {w}", a.frf.display());
+    }
+    let weights = match a.weight {
+        WeightArg::None => None,
+        WeightArg::Coherence => Some(coherence_weights(&frf)?),
+    };
+    let id =
+        identify(&a, &frf, weights.as_deref()).map_err(|e| format!("{}: {e}", a.frf.display()))?;
+    let named = id
+        .model
+        .renamed(frf.inputs().to_vec(), frf.outputs().to_vec())?;
+    let model = match modal_form(&named) {
+        Ok(m) => m.sys,
+        Err(e) => {
+            println!("note: no real modal form ({e}); the model is written as identified");
+            named
+        }
+    };
+    print_summary(&id, &model, &frf)?;
+    let desc = format!(
+        "subspace identification (McKelvey-Akcay-Ljung) of {}: order {}, q = {}",
+        a.frf.display(),
+        id.order,
+        id.q
+    );
+    write_model(&model, &a.out, Some(&desc))?;
+    println!("wrote {}", a.out.display());
+    Ok(())
+}
