@@ -23,6 +23,7 @@ enum Command {
     Convert(cmd::convert::Args),
     Frf(cmd::frf::Args),
     Design(cmd::design::Args),
+    Identify(cmd::identify::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +34,7 @@ fn main() -> ExitCode {
         Command::Convert(a) => cmd::convert::run(a),
         Command::Frf(a) => cmd::frf::run(a),
         Command::Design(a) => cmd::design::run(a),
+        Command::Identify(a) => cmd::identify::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
