@@ -21,6 +21,7 @@ enum Command {
     Inspect(cmd::inspect::Args),
     C2d(cmd::c2d::Args),
     Frf(cmd::frf::Args),
+    Rig(cmd::rig::Args),
 }
 
 fn main() -> ExitCode {
@@ -29,6 +30,7 @@ fn main() -> ExitCode {
         Command::Inspect(a) => cmd::inspect::run(a),
         Command::C2d(a) => cmd::c2d::run(a),
         Command::Frf(a) => cmd::frf::run(a),
+        Command::Rig(a) => cmd::rig::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,6 +3,7 @@
 pub mod c2d;
 pub mod frf;
 pub mod inspect;
+pub mod rig;
 
 /// Every subcommand returns this; `main` prints the error on one line and exits 2.
 pub type CmdResult = Result<(), Box<dyn std::error::Error>>;

@@ -231,8 +231,8 @@ impl Default for ShakerConfig {
 }
 
 impl Default for SensorsConfig {
-    /// LDV at the free end, 20 mm/s per volt (VH-1000-D range); B&K 8230-001 force sensor
-    /// (22.5 mV/N) and B&K 4507 accelerometer (100 mV/g).
+    /// LDV at the free end, 20 mm/s per volt (a VH-1000-D range: +-0.2 m/s over the +-10 V DAQ);
+    /// B&K 8230-001 force sensor (22.5 mV/N) and B&K 4507 accelerometer (100 mV/g).
     fn default() -> Self {
         Self {
             ldv_position_m: 0.440,
@@ -255,14 +255,16 @@ impl Default for DaqConfig {
 }
 
 impl Default for NoiseConfig {
+    /// Sensor noise of the order of the 16-bit quantisation of each channel (LDV 2 um/s against a
+    /// 6.1 um/s step), actuator input noise 1 % of the default excitation rms.
     fn default() -> Self {
         Self {
             enabled: true,
-            ldv_m_s: 2e-5,
-            force_n: 2e-3,
-            acc_m_s2: 2e-2,
+            ldv_m_s: 2e-6,
+            force_n: 1e-4,
+            acc_m_s2: 1e-3,
             piezo_v: 1e-3,
-            shaker_n: 1e-3,
+            shaker_n: 1e-4,
         }
     }
 }
@@ -277,12 +279,14 @@ impl Default for DelayConfig {
 }
 
 impl Default for ExcitationConfig {
-    /// 0.4 V rms at the amplifier inputs (40 V rms on the patches: the +-200 V limit is 5 sigma)
-    /// and 0.5 N rms of shaker force.
+    /// 0.1 V rms at the amplifier inputs (10 V rms on the patches, far below the +-200 V limit)
+    /// and 0.01 N rms of shaker force: tip velocities of about 15 mm/s rms (within the LDV's
+    /// +-0.2 m/s), with the patches' and the shaker's shares of the tip response of the same
+    /// order in the plant experiment, so that every path of the multi-reference H1 is well measured.
     fn default() -> Self {
         Self {
-            piezo_rms_v: 0.4,
-            shaker_rms_n: 0.5,
+            piezo_rms_v: 0.1,
+            shaker_rms_n: 0.01,
         }
     }
 }

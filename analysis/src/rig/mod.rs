@@ -7,7 +7,10 @@
 //! - [`truth`]: the continuous truth model as a `StateSpace` (inputs patches + shaker, outputs
 //!   LDV, force, acceleration);
 //! - [`excitation`]: periodic band-limited random signals;
-//! - [`response`]: exact samples of a continuous system's steady-state response to them.
+//! - [`response`]: exact samples of a continuous system's steady-state response to them;
+//! - [`hardware`]: converters, sensors, noise;
+//! - [`measure`]: FRF experiments like the paper's (record + Welch H1);
+//! - [`dataset`]: the embedded `datasets/rig/` files.
 //!
 //! # Calibration of the defaults
 //!
@@ -49,7 +52,10 @@
 
 pub mod beam;
 pub mod config;
+pub mod dataset;
 pub mod excitation;
+pub mod hardware;
+pub mod measure;
 pub mod patches;
 pub mod response;
 pub mod ritz;

@@ -1,0 +1,424 @@
+//! Measurement experiments on the rig: band-limited random excitation, a record of the
+//! excitation and the sensors, and the FRF estimated from it like the paper's (section 3).
+//!
+//! **Excitation and response.** Each driven input gets an independent periodic band-limited
+//! Gaussian signal ([`band_limited_noise`], rms from `[excitation]`) whose period is the whole
+//! record. The truth model's response is synthesised as the exact continuous steady state
+//! ([`periodic_response`]), not by time stepping: the DAQ's output samples are taken as the samples
+//! of a band-limited continuous drive, so the measured FRF estimates the continuous `G(j w)` itself
+//! (a zero-order-held drive would measure the ZOH-discretised model instead, 2.4 dB and 70 degrees
+//! off at 800 Hz; the closed-loop simulation is where the hold belongs).
+//!
+//! **Hardware, in signal order** (each switchable in [`RigConfig`]):
+//! 1. the piezo commands (DAQ volts) through the DAC (16 bits over +-10 V); the shaker force has its
+//!    own generator and is taken as commanded;
+//! 2. the amplifier limit (+-200 V at gain 100, i.e. +-2 V of command) clips the applied voltage;
+//! 3. actuator input noise is added to every applied input (driven or not);
+//! 4. the response to the applied inputs is delayed by the input plus output delays;
+//! 5. sensor noise is added to `ldv`, `force`, `acc`, which are turned into volts by their
+//!    sensitivities, digitised by the ADC and scaled back to m/s, N and m/s^2.
+//!
+//! The record holds the commands as the DAQ wrote them (the references of the FRF) and the measured
+//! outputs. **Estimation** uses `ident::spectral` with the paper's plan ([`paper_welch`]): fs =
+//! 2048 Hz, Hann, nperseg 16384 (6400 lines of 0.125 Hz), 66.67 % overlap = 10923 samples, N
+//! averages need `16384 + (N - 1) 5461` samples (REFERENCE §4), multi-reference H1 when several
+//! inputs are driven together.
+//!
+//! **Randomness.** One ChaCha8 generator per experiment seed: stream 0 draws the excitation, stream
+//! 1 the noise, so the same seed always gives the same bytes.
+
+use super::config::{RigConfig, Structure};
+use super::excitation::{band_limited_noise, Band, BandError};
+use super::hardware::{add_noise, Converter, Sensor};
+use super::response::periodic_response;
+use super::truth::{TruthError, TruthModel, LDV, SHAKER};
+use avc_ident::lti::LtiError;
+use avc_ident::record::{RecordError, TimeRecord};
+use avc_ident::spectral::{
+    estimate_frf, Detrend, Estimator, FrfEstimate, Overlap, SpectralError, WelchConfig,
+};
+use avc_ident::window::Window;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// The paper's analyser rate: 2.56 x 800 Hz (B&K LAN-XI), Ts = 488.28125 us.
+pub const FS_HZ: f64 = 2048.0;
+
+/// The paper's Welch settings: Hann (periodic), 16384-sample segments (6400 lines, df = 0.125 Hz),
+/// 66.67 % overlap = 10923 samples, segment mean removed.
+pub fn paper_welch() -> WelchConfig {
+    WelchConfig {
+        nperseg: 16384,
+        overlap: Overlap::Samples(10923),
+        window: Window::Hann,
+        detrend: Detrend::Constant,
+    }
+}
+
+/// Which inputs an experiment drives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExcitationPath {
+    /// Every patch and the shaker together, with uncorrelated signals (multi-reference).
+    Plant,
+    /// The shaker alone (the patches inactive).
+    Disturbance,
+}
+
+impl std::str::FromStr for ExcitationPath {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "plant" => Ok(Self::Plant),
+            "disturbance" => Ok(Self::Disturbance),
+            _ => Err(format!(
+                "unknown path `{s}` (expected plant or disturbance)"
+            )),
+        }
+    }
+}
+
+/// One measurement: what to drive, in which band, how many averages, which seed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Experiment {
+    pub path: ExcitationPath,
+    pub band: Band,
+    pub averages: usize,
+    pub seed: u64,
+}
+
+/// Why an experiment cannot be run.
+#[derive(Debug, thiserror::Error)]
+pub enum MeasureError {
+    #[error(transparent)]
+    Band(#[from] BandError),
+    #[error("averages must be at least 1")]
+    ZeroAverages,
+    #[error(transparent)]
+    Truth(#[from] TruthError),
+    #[error(transparent)]
+    Lti(#[from] LtiError),
+    #[error(transparent)]
+    Record(#[from] RecordError),
+    #[error(transparent)]
+    Spectral(#[from] SpectralError),
+}
+
+/// A record and the FRF measured from it.
+#[derive(Debug, Clone)]
+pub struct Measurement {
+    pub record: TimeRecord,
+    pub estimate: FrfEstimate,
+}
+
+impl Experiment {
+    /// Samples needed for `averages` segments of the paper's plan.
+    pub fn record_len(&self) -> usize {
+        let w = paper_welch();
+        let step = w.nperseg - w.noverlap().expect("the paper's plan is valid");
+        w.nperseg + (self.averages.max(1) - 1) * step
+    }
+
+    /// Names of the driven inputs of the truth model.
+    pub fn driven<'a>(&self, truth: &'a TruthModel) -> Vec<&'a str> {
+        let inputs = truth.sys.inputs().iter().map(String::as_str);
+        match self.path {
+            ExcitationPath::Plant => inputs.collect(),
+            ExcitationPath::Disturbance => inputs.filter(|n| *n == SHAKER).collect(),
+        }
+    }
+
+    /// Synthesise the record: channels = the truth model's inputs (commands as recorded), then
+    /// its outputs (as measured).
+    pub fn record(
+        &self,
+        truth: &TruthModel,
+        config: &RigConfig,
+    ) -> Result<TimeRecord, MeasureError> {
+        self.band.check(FS_HZ)?;
+        if self.averages == 0 {
+            return Err(MeasureError::ZeroAverages);
+        }
+        let n = self.record_len();
+        let mut excitation_rng = ChaCha8Rng::seed_from_u64(self.seed);
+        let mut noise_rng = ChaCha8Rng::seed_from_u64(self.seed);
+        noise_rng.set_stream(1);
+        let driven = self.driven(truth);
+        let converter = Converter::new(&config.daq);
+        let limit = config.piezo_input_limit_v();
+        let noise = &config.noise;
+        let mut commands = Vec::new();
+        let mut applied = Vec::new();
+        for name in truth.sys.inputs() {
+            let shaker = name == SHAKER;
+            let (rms, input_noise) = if shaker {
+                (config.excitation.shaker_rms_n, noise.shaker_n)
+            } else {
+                (config.excitation.piezo_rms_v, noise.piezo_v)
+            };
+            let mut u = if driven.contains(&name.as_str()) {
+                band_limited_noise(n, FS_HZ, self.band, rms, &mut excitation_rng)
+            } else {
+                vec![0.0; n]
+            };
+            if !shaker {
+                u.iter_mut().for_each(|v| *v = converter.convert(*v));
+            }
+            let mut a: Vec<f64> = if shaker {
+                u.clone()
+            } else {
+                u.iter().map(|v| v.clamp(-limit, limit)).collect()
+            };
+            if noise.enabled {
+                add_noise(&mut a, input_noise, &mut noise_rng);
+            }
+            commands.push(u);
+            applied.push(a);
+        }
+        let delay = config.delay.input_s + config.delay.output_s;
+        let mut outputs = periodic_response(&truth.sys, &applied, FS_HZ, delay)?;
+        let s = &config.sensors;
+        let sensor = |noise_rms: f64, volts_per_unit: f64| Sensor {
+            noise_rms: if noise.enabled { noise_rms } else { 0.0 },
+            volts_per_unit,
+            converter,
+        };
+        let sensors = [
+            sensor(noise.ldv_m_s, s.ldv_v_per_m_s),
+            sensor(noise.force_n, s.force_v_per_n),
+            sensor(noise.acc_m_s2, s.acc_v_per_m_s2),
+        ];
+        for (y, sensor) in outputs.iter_mut().zip(&sensors) {
+            sensor.measure(y, &mut noise_rng);
+        }
+        let names = truth
+            .sys
+            .inputs()
+            .iter()
+            .chain(truth.sys.outputs())
+            .cloned()
+            .collect();
+        commands.extend(outputs);
+        Ok(TimeRecord::new(FS_HZ, 0.0, names, commands)?)
+    }
+
+    /// Run the experiment: the record, and the H1 FRF from the driven inputs to the LDV on the
+    /// Welch lines of the band (the DC line, never excited, left out).
+    pub fn run(&self, config: &RigConfig) -> Result<Measurement, MeasureError> {
+        let truth = TruthModel::new(config)?;
+        let record = self.record(&truth, config)?;
+        let welch = paper_welch();
+        let df = FS_HZ / welch.nperseg as f64;
+        let estimate = estimate_frf(
+            &record,
+            &self.driven(&truth),
+            &[LDV],
+            &welch,
+            Estimator::H1,
+            Some(self.band.f0.max(df)),
+            Some(self.band.f1),
+        )?;
+        Ok(Measurement { record, estimate })
+    }
+}
+
+/// One line describing the rig and the experiment, for file comments.
+pub fn describe(config: &RigConfig, e: &Experiment) -> String {
+    let structure = match config.structure {
+        Structure::Calibrated => "calibrated",
+        Structure::Ideal => "ideal",
+    };
+    let path = match e.path {
+        ExcitationPath::Plant => "plant",
+        ExcitationPath::Disturbance => "disturbance",
+    };
+    format!(
+        "avc rig measure: {structure} rig, path {path}, band {}:{} Hz, {} averages, seed {}, \
+         fs {FS_HZ} Hz, Hann, nperseg 16384, noverlap 10923, H1",
+        e.band.f0, e.band.f1, e.averages, e.seed
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rig::dataset::{DISTURBANCE, PLANT};
+
+    /// `20 log10 |H / G|` of every line and pair, `[pair][line]` with pairs in input order.
+    fn error_db(m: &Measurement, truth: &TruthModel) -> Vec<Vec<f64>> {
+        let frf = &m.estimate.frf;
+        let inputs: Vec<&str> = frf.inputs().iter().map(String::as_str).collect();
+        let g = truth
+            .sys
+            .select(&inputs, &[LDV])
+            .unwrap()
+            .freqresp(frf.freqs_hz())
+            .unwrap();
+        (0..inputs.len())
+            .map(|j| {
+                frf.h()
+                    .iter()
+                    .zip(&g)
+                    .map(|(h, g)| 20.0 * (h[(0, j)] / g[(0, j)]).norm().log10())
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn line(frf: &avc_ident::frf::Frf, f: f64) -> usize {
+        let df = frf.freqs_hz()[1] - frf.freqs_hz()[0];
+        frf.freqs_hz()
+            .iter()
+            .position(|&x| (x - f).abs() <= 0.5 * df)
+            .unwrap()
+    }
+
+    /// Shaker -> LDV, 0–800 Hz, 60 averages (the dataset's experiment): within 1 dB of the exact
+    /// FRF wherever the coherence exceeds 0.99. At the first resonance (16.07 Hz, zeta = 0.73 %,
+    /// half-power bandwidth 0.23 Hz, under two lines) the Hann window's leakage is real: H1 is
+    /// about 20 % (1.8 dB) low there and the coherence drops to about 0.78, as in the reference
+    /// (H1/G = 0.81, gamma^2 = 0.82 for the bare beam).
+    #[test]
+    fn disturbance_frf_matches_the_truth_where_coherent() {
+        let config = RigConfig::default();
+        let truth = TruthModel::new(&config).unwrap();
+        let m = DISTURBANCE.run(&config).unwrap();
+        let frf = &m.estimate.frf;
+        assert_eq!(frf.nfreqs(), 6400);
+        assert_eq!(m.estimate.averages, 60);
+        let err = &error_db(&m, &truth)[0];
+        let coh = &m.estimate.multiple_coherence[0];
+        let coherent: Vec<usize> = (0..coh.len()).filter(|&k| coh[k] > 0.99).collect();
+        assert!(
+            coherent.len() > frf.nfreqs() / 2,
+            "{} coherent lines",
+            coherent.len()
+        );
+        let worst = coherent.iter().map(|&k| err[k].abs()).fold(0.0, f64::max);
+        assert!(worst < 1.0, "worst error {worst} dB where coherent");
+        let k1 = line(frf, truth.natural_frequencies_hz()[0]);
+        assert!(
+            coh[k1] < 0.9 && err[k1] < -1.0,
+            "leakage at mode 1: {} dB, coherence {}",
+            err[k1],
+            coh[k1]
+        );
+    }
+
+    /// Multi-reference H1, piezo1 + piezo2 + shaker -> LDV, 0–250 Hz: within 1 dB of the exact
+    /// FRF on the lines where the multiple coherence exceeds 0.99 and the pair carries at least
+    /// 20 % of the LDV's power (ordinary coherence > 0.2; a path that hardly reaches the output
+    /// is measured through the other inputs' leakage and noise).
+    #[test]
+    fn plant_frf_matches_the_truth_where_coherent() {
+        let config = RigConfig::default();
+        let truth = TruthModel::new(&config).unwrap();
+        let m = PLANT.run(&config).unwrap();
+        let frf = &m.estimate.frf;
+        assert_eq!(frf.inputs(), ["piezo1", "piezo2", "shaker"]);
+        assert_eq!(frf.nfreqs(), 2000);
+        let err = error_db(&m, &truth);
+        let mult = &m.estimate.multiple_coherence[0];
+        let ordinary = frf.coherence().unwrap();
+        for (j, e) in err.iter().enumerate() {
+            let lines: Vec<usize> = (0..frf.nfreqs())
+                .filter(|&k| mult[k] > 0.99 && ordinary[k][(0, j)] > 0.2)
+                .collect();
+            assert!(lines.len() > 150, "input {j}: {} lines", lines.len());
+            let worst = lines.iter().map(|&k| e[k].abs()).fold(0.0, f64::max);
+            assert!(worst < 1.0, "input {j}: worst {worst} dB");
+        }
+    }
+
+    fn quick(seed: u64) -> Experiment {
+        Experiment {
+            path: ExcitationPath::Disturbance,
+            band: Band {
+                f0: 20.0,
+                f1: 300.0,
+            },
+            averages: 2,
+            seed,
+        }
+    }
+
+    #[test]
+    fn same_seed_same_record_other_seed_other_record() {
+        let config = RigConfig::default();
+        let truth = TruthModel::new(&config).unwrap();
+        let a = quick(5).record(&truth, &config).unwrap();
+        assert_eq!(a.len(), 16384 + 5461);
+        assert_eq!(
+            a.names(),
+            ["piezo1", "piezo2", "shaker", "ldv", "force", "acc"]
+        );
+        assert_eq!(a, quick(5).record(&truth, &config).unwrap());
+        assert_ne!(
+            a.channels()[3],
+            quick(6).record(&truth, &config).unwrap().channels()[3]
+        );
+    }
+
+    /// Without noise and converters the record is the truth model's exact response; a delay
+    /// shows as the phase `-2 pi f tau` of the measured FRF.
+    #[test]
+    fn ideal_hardware_and_delay() {
+        let mut config = RigConfig::default();
+        config.noise.enabled = false;
+        config.daq.quantise = false;
+        config.delay.input_s = 1e-3;
+        config.delay.output_s = 0.5e-3;
+        let truth = TruthModel::new(&config).unwrap();
+        let e = Experiment {
+            band: Band {
+                f0: 100.0,
+                f1: 800.0,
+            },
+            ..quick(1)
+        };
+        let m = e.run(&config).unwrap();
+        let frf = &m.estimate.frf;
+        let g = truth.sys.select(&[SHAKER], &[LDV]).unwrap();
+        for f in [250.0, 500.0, 750.0] {
+            let k = line(frf, f);
+            let gk = g.freqresp(&[frf.freqs_hz()[k]]).unwrap()[0][(0, 0)];
+            let ratio = frf.h()[k][(0, 0)] / gk;
+            let want = -2.0 * std::f64::consts::PI * frf.freqs_hz()[k] * 1.5e-3;
+            let dphi = (ratio.arg() - want + std::f64::consts::PI)
+                .rem_euclid(2.0 * std::f64::consts::PI)
+                - std::f64::consts::PI;
+            assert!(
+                (ratio.norm() - 1.0).abs() < 0.02,
+                "{f} Hz: |H/G| = {}",
+                ratio.norm()
+            );
+            assert!(dphi.abs() < 0.02, "{f} Hz: phase error {dphi} rad");
+        }
+        // the patches are not driven on the disturbance path: their records are zero
+        assert!(m
+            .record
+            .channel("piezo1")
+            .unwrap()
+            .iter()
+            .all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn bad_experiments_are_named_errors() {
+        let config = RigConfig::default();
+        let e = Experiment {
+            averages: 0,
+            ..quick(1)
+        };
+        assert!(matches!(e.run(&config), Err(MeasureError::ZeroAverages)));
+        let e = Experiment {
+            band: Band {
+                f0: 0.0,
+                f1: 2000.0,
+            },
+            ..quick(1)
+        };
+        assert!(matches!(e.run(&config), Err(MeasureError::Band(_))));
+        assert!("plant".parse::<ExcitationPath>().is_ok());
+        assert!("shaker".parse::<ExcitationPath>().is_err());
+    }
+}

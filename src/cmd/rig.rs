@@ -1,0 +1,181 @@
+//! `avc rig`: the virtual smart-beam rig — truth model export, measurement experiments and the
+//! embedded dataset.
+
+use super::CmdResult;
+use avc_analysis::rig::config::RigConfig;
+use avc_analysis::rig::dataset::dataset_files;
+use avc_analysis::rig::excitation::Band;
+use avc_analysis::rig::measure::{describe, ExcitationPath, Experiment};
+use avc_analysis::rig::truth::TruthModel;
+use avc_ident::frf::write_frf;
+use avc_ident::fsio::{ensure_not_input, write_atomic};
+use avc_ident::model_io::write_model;
+use avc_ident::record::write_record;
+use std::path::{Path, PathBuf};
+
+/// The virtual smart-beam rig of the paper's test bench (beam, piezo patches, shaker, LDV).
+///
+/// Examples:
+/// `avc rig export -o truth.json`;
+/// `avc rig measure --path disturbance --band 0:800 --averages 60 --seed 1 -o frf.csv`;
+/// `avc rig dataset -o datasets/rig`
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    command: RigCommand,
+}
+
+#[derive(clap::Subcommand)]
+enum RigCommand {
+    Export(ExportArgs),
+    Measure(MeasureArgs),
+    Dataset(DatasetArgs),
+}
+
+/// Write the continuous truth model (inputs: patches in DAQ V, shaker in N; outputs: ldv m/s,
+/// force N, acc m/s^2) as model JSON and print its modes.
+///
+/// Example: `avc rig export --config rig.toml -o truth.json`
+#[derive(clap::Args)]
+struct ExportArgs {
+    /// Rig configuration (TOML); the calibrated default when omitted (see datasets/rig/rig.toml).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Output model JSON.
+    #[arg(short, long)]
+    out: PathBuf,
+}
+
+/// Measure an FRF on the rig: band-limited random excitation, fs = 2048 Hz, Hann, 16384-sample
+/// segments (6400 lines), 66.67 % overlap, H1 to the LDV.
+///
+/// Example: `avc rig measure --path plant --band 0:250 --averages 60 --seed 1 -o plant.csv --record rec.csv`
+#[derive(clap::Args)]
+struct MeasureArgs {
+    /// plant (every patch and the shaker, uncorrelated: multi-reference) or disturbance (shaker).
+    #[arg(long)]
+    path: ExcitationPath,
+    /// Excited band F0:F1 in Hz (DC is never excited).
+    #[arg(long, default_value = "0:800")]
+    band: String,
+    /// Number of Welch averages (sets the record length: 16384 + (N - 1) 5461 samples).
+    #[arg(long, default_value_t = 60)]
+    averages: usize,
+    /// Seed of the excitation and noise generators.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Rig configuration (TOML); the calibrated default when omitted.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Output FRF CSV.
+    #[arg(short, long)]
+    out: PathBuf,
+    /// Also write the whole time record (CSV: commands and measured outputs).
+    #[arg(long)]
+    record: Option<PathBuf>,
+}
+
+/// Regenerate the embedded dataset (default rig, fixed experiments and seeds) into a folder.
+///
+/// Example: `avc rig dataset -o datasets/rig`
+#[derive(clap::Args)]
+struct DatasetArgs {
+    /// Output folder (created if missing).
+    #[arg(short, long)]
+    out: PathBuf,
+}
+
+pub fn run(a: Args) -> CmdResult {
+    match a.command {
+        RigCommand::Export(a) => export(a),
+        RigCommand::Measure(a) => measure(a),
+        RigCommand::Dataset(a) => dataset(a),
+    }
+}
+
+fn load(config: &Option<PathBuf>) -> Result<RigConfig, Box<dyn std::error::Error>> {
+    Ok(match config {
+        Some(p) => RigConfig::read(p)?,
+        None => RigConfig::default(),
+    })
+}
+
+fn inputs(config: &Option<PathBuf>) -> Vec<&Path> {
+    config.iter().map(PathBuf::as_path).collect()
+}
+
+fn export(a: ExportArgs) -> CmdResult {
+    let config = load(&a.config)?;
+    ensure_not_input(&a.out, &inputs(&a.config))?;
+    let truth = TruthModel::new(&config)?;
+    let freqs = truth.natural_frequencies_hz();
+    let desc = format!(
+        "avc rig export: virtual rig truth model ({:?} structure, {} modes) from {}",
+        config.structure,
+        freqs.len(),
+        a.config
+            .as_ref()
+            .map_or("the default configuration".into(), |p| p
+                .display()
+                .to_string())
+    );
+    write_model(&truth.sys, &a.out, Some(&desc))?;
+    println!(
+        "wrote {} ({} states; inputs {}; outputs {})",
+        a.out.display(),
+        truth.sys.nstates(),
+        truth.sys.inputs().join(", "),
+        truth.sys.outputs().join(", ")
+    );
+    println!("mode  freq_hz    zeta");
+    for (k, (f, z)) in freqs.iter().zip(&truth.zeta).enumerate() {
+        println!("{:>4}  {f:>9.3}  {z:.4}", k + 1);
+    }
+    Ok(())
+}
+
+fn measure(a: MeasureArgs) -> CmdResult {
+    let config = load(&a.config)?;
+    let experiment = Experiment {
+        path: a.path,
+        band: Band::parse(&a.band)?,
+        averages: a.averages,
+        seed: a.seed,
+    };
+    let ins = inputs(&a.config);
+    ensure_not_input(&a.out, &ins)?;
+    if let Some(r) = &a.record {
+        ensure_not_input(r, &ins)?;
+    }
+    let m = experiment.run(&config)?;
+    let about = describe(&config, &experiment);
+    write_frf(&m.estimate.frf, &a.out, &[&about])?;
+    if let Some(r) = &a.record {
+        write_record(&m.record, r, &[&about])?;
+        println!("wrote {} ({} samples)", r.display(), m.record.len());
+    }
+    let coh = &m.estimate.multiple_coherence[0];
+    let mut sorted: Vec<f64> = coh.iter().copied().filter(|c| c.is_finite()).collect();
+    sorted.sort_by(f64::total_cmp);
+    println!(
+        "wrote {} ({} lines, {} averages, df = {} Hz; multiple coherence min {:.3}, median {:.4})",
+        a.out.display(),
+        m.estimate.frf.nfreqs(),
+        m.estimate.averages,
+        m.estimate.df_hz,
+        sorted.first().copied().unwrap_or(f64::NAN),
+        sorted.get(sorted.len() / 2).copied().unwrap_or(f64::NAN)
+    );
+    Ok(())
+}
+
+fn dataset(a: DatasetArgs) -> CmdResult {
+    std::fs::create_dir_all(&a.out)
+        .map_err(|e| format!("{}: cannot create: {e}", a.out.display()))?;
+    for f in dataset_files()? {
+        let path = a.out.join(f.name);
+        write_atomic(&path, f.contents.as_bytes())?;
+        println!("wrote {} ({} bytes)", path.display(), f.contents.len());
+    }
+    Ok(())
+}
