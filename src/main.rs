@@ -24,6 +24,7 @@ enum Command {
     Frf(cmd::frf::Args),
     Design(cmd::design::Args),
     Identify(cmd::identify::Args),
+    Rig(cmd::rig::Args),
 }
 
 fn main() -> ExitCode {
@@ -35,6 +36,7 @@ fn main() -> ExitCode {
         Command::Frf(a) => cmd::frf::run(a),
         Command::Design(a) => cmd::design::run(a),
         Command::Identify(a) => cmd::identify::run(a),
+        Command::Rig(a) => cmd::rig::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,3 +5,7 @@ pub mod signals;
 pub mod sim;
 pub mod evaluate;
 pub mod runs;
+//!
+//! - [`rig`]: the virtual smart-beam rig (truth model, hardware, measurement experiments).
+
+pub mod rig;
