@@ -1,11 +1,15 @@
 //! `avc-analysis`: experiments on the virtual rig or on recorded runs, evaluation and figures.
+//!
+//! - [`rig`]: the virtual smart-beam rig (truth model, hardware, measurement experiments);
+//! - [`signals`]: seeded excitation signals (pulse train, chirps, band-limited noise);
+//! - [`sim`]: the closed-loop simulator (plant, controller, noise, actuator limit);
+//! - [`runs`]: the runs directory (manifest + one time record per controller);
+//! - [`evaluate`]: attenuation per mode, RMS ratios, saturation, observer error;
+//! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font).
 
+pub mod evaluate;
 pub mod figures;
+pub mod rig;
+pub mod runs;
 pub mod signals;
 pub mod sim;
-pub mod evaluate;
-pub mod runs;
-//!
-//! - [`rig`]: the virtual smart-beam rig (truth model, hardware, measurement experiments).
-
-pub mod rig;

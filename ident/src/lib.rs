@@ -4,8 +4,7 @@
 //! - [`discretize`]: ZOH (Van Loan) and Tustin discretisation, the matrix exponential;
 //! - [`modal`]: real modal (block-diagonal) form after Gawronski;
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
-//! - [`fsio`]: atomic output files;
-//! - [`subspace`]: frequency-domain subspace identification (McKelvey, Akçay & Ljung 1996).
+//! - [`subspace`]: frequency-domain subspace identification (McKelvey, Akçay & Ljung 1996);
 //! - [`record`]: the [`record::TimeRecord`] and its CSV file;
 //! - [`frf`]: the [`frf::Frf`] type and the FRF CSV file;
 //! - [`spectral`]: Welch cross-spectral matrices, H1/H2, coherence ([`window`]: the windows);

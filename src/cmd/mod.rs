@@ -2,8 +2,8 @@
 
 pub mod c2d;
 pub mod convert;
-pub mod frf;
 pub mod design;
+pub mod frf;
 pub mod identify;
 pub mod inspect;
 pub mod rig;
