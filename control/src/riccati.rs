@@ -53,9 +53,11 @@ pub enum RiccatiError {
          has no unobservable mode on the unit circle"
     )]
     NoConvergence { iterations: usize, last_change: f64 },
-    /// The computed `P` leaves a closed loop `A - B K` that is not Schur stable.
+    /// The computed `P` leaves a closed loop `A - B K` that is not Schur stable (spectral
+    /// radius not below `1 - STABILITY_MARGIN`).
     #[error(
-        "riccati: no stabilising solution (closed-loop spectral radius {spectral_radius} >= 1)"
+        "riccati: no stabilising solution (closed-loop spectral radius {spectral_radius} is not \
+         below 1)"
     )]
     NotStabilising { spectral_radius: f64 },
     /// The computed `P` does not satisfy the equation to the requested tolerance.
@@ -65,6 +67,10 @@ pub enum RiccatiError {
     #[error("riccati: eigenvalue computation of the closed loop did not converge")]
     Eigen,
 }
+
+/// A closed loop counts as Schur stable when its spectral radius is below `1 - STABILITY_MARGIN`:
+/// a mode left on the unit circle (unobservable from `Q`) comes out at `1 - O(rounding)`.
+pub const STABILITY_MARGIN: f64 = 1e-10;
 
 /// Iteration limits and acceptance tolerances of [`dare_with`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -171,11 +177,15 @@ pub fn dare_with(
                 last_change: change,
             });
         }
-        last_change = if scale > 0.0 { change / scale } else { change };
+        let rel_change = if scale > 0.0 { change / scale } else { change };
+        // Converged: below the tolerance, or stalled at the rounding floor (a tiny change that
+        // no longer shrinks).
+        let stalled = rel_change < 1e-12 && rel_change >= last_change;
+        last_change = rel_change;
         ak = a_next;
         gk = g_next;
         hk = h_next;
-        if last_change <= settings.change_tol || change == 0.0 {
+        if rel_change <= settings.change_tol || stalled {
             converged = true;
             break;
         }
@@ -194,7 +204,7 @@ pub fn dare_with(
         });
     }
     let rho = spectral_radius(&closed_loop(a, b, &k))?;
-    if rho >= 1.0 {
+    if rho >= 1.0 - STABILITY_MARGIN {
         return Err(RiccatiError::NotStabilising {
             spectral_radius: rho,
         });
@@ -383,6 +393,23 @@ mod tests {
         let a = mat(&[&[1.5, 0.0], &[0.0, 0.5]]);
         let b = mat(&[&[0.0], &[1.0]]);
         let q = Mat::<f64>::identity(2, 2);
+        let r = mat(&[&[1.0]]);
+        let e = dare(&a, &b, &q, &r).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                RiccatiError::NoConvergence { .. } | RiccatiError::NotStabilising { .. }
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn unobservable_mode_on_the_unit_circle_is_a_named_error() {
+        // z = 1 is stabilisable but not seen by Q: no stabilising solution exists.
+        let a = mat(&[&[1.0, 0.0], &[0.0, 0.5]]);
+        let b = mat(&[&[1.0], &[1.0]]);
+        let q = mat(&[&[0.0, 0.0], &[0.0, 1.0]]);
         let r = mat(&[&[1.0]]);
         let e = dare(&a, &b, &q, &r).unwrap_err();
         assert!(

@@ -6,6 +6,7 @@ mod common;
 
 use avc_control::kalman::{steady_state, CovarianceRecursion, GainSchedule, KalmanTuning};
 use common::*;
+use faer::Mat;
 
 fn tuning_for(reference: &serde_json::Value, aug: &Augmented) -> KalmanTuning {
     let t = &reference["tuning"];
@@ -90,4 +91,42 @@ fn paper_kalman_8_state_matches_reference() {
 #[test]
 fn paper_kalman_18_state_matches_reference() {
     check("full", 1e-9, 1e-9, 1e-8);
+}
+
+#[test]
+fn observer_follows_eq8_with_the_time_varying_gains() {
+    // X_hat(k+1) = A X_hat(k) + B u(k) + Kp(k) (y(k) - C X_hat(k)), X_hat(0) = 0, with Kp(k)
+    // from the covariance recursion, against the allocation-free observer up to the switch to
+    // the steady gain.
+    let reference = reference();
+    let aug = paper_augmented(&reference, "osc103.86");
+    let tuning = KalmanTuning::paper(&aug.b, 1);
+    let schedule = GainSchedule::time_varying(&aug.a, &aug.c, &tuning, 1e-3, 5000).unwrap();
+    let mut observer =
+        avc_control::kalman::Observer::new(&aug.a, &aug.b, &aug.c, &schedule).unwrap();
+    let mut rec = CovarianceRecursion::new(&aug.a, &aug.c, &tuning).unwrap();
+    let n = aug.a.nrows();
+    let mut x = Mat::<f64>::zeros(n, 1);
+    for k in 0..schedule.len() - 1 {
+        let y = (0.01 * k as f64).sin();
+        let u = Mat::from_fn(2, 1, |i, _| (0.03 * k as f64 + i as f64).cos());
+        let gains = rec.advance().unwrap();
+        observer.measure(&[y]);
+        let innovation = y - (&aug.c * &x)[(0, 0)];
+        assert!(
+            (observer.innovation()[0] - innovation).abs() < 1e-11 * (1.0 + x.norm_max()),
+            "k = {k}"
+        );
+        let filtered = &x + &gains.filter * faer::Scale(innovation);
+        let f_err = (0..n)
+            .map(|i| (observer.filtered()[i] - filtered[(i, 0)]).abs())
+            .fold(0.0, f64::max);
+        x = &aug.a * &x + &aug.b * &u + &gains.predictor * faer::Scale(innovation);
+        observer.propagate(&[u[(0, 0)], u[(1, 0)]]);
+        let err = (0..n)
+            .map(|i| (observer.predicted()[i] - x[(i, 0)]).abs())
+            .fold(0.0, f64::max);
+        let tol = 1e-11 * (1.0 + x.norm_max());
+        assert!(err < tol && f_err < tol, "k = {k}: {err:e} / {f_err:e}");
+    }
 }
