@@ -22,6 +22,7 @@ enum Command {
     C2d(cmd::c2d::Args),
     Convert(cmd::convert::Args),
     Frf(cmd::frf::Args),
+    Analyze(cmd::analyze::Args),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +32,7 @@ fn main() -> ExitCode {
         Command::C2d(a) => cmd::c2d::run(a),
         Command::Convert(a) => cmd::convert::run(a),
         Command::Frf(a) => cmd::frf::run(a),
+        Command::Analyze(a) => cmd::analyze::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,8 +6,18 @@
 //! number is a reduction and a negative one an amplification. RMS is the root mean square of the
 //! samples (no mean removal). A sample is *in saturation* when `|u| >= (1 - SAT_TOL) u_max`, and a
 //! *violation* when `|u| > (1 + SAT_TOL) u_max`.
+//!
+//! [`evaluate_runs`] applies all of these to a whole runs directory ([`RunSet`]): the closed-loop
+//! FRF disturbance -> output of every run is a Welch H1 estimate (periodic Hann, overlap 2/3,
+//! constant detrend, one-sided density spectra as in `avc frf`), and the open run is the reference.
 
+use crate::runs::RunSet;
 use avc_ident::frf::Frf;
+use avc_ident::record::TimeRecord;
+use avc_ident::spectral::{
+    estimate_frf, Detrend, Estimator, FrfEstimate, Overlap, SpectralError, WelchConfig,
+};
+use avc_ident::window::Window;
 
 /// Relative tolerance on the actuator limit for saturation and violation counts.
 pub const SAT_TOL: f64 = 1e-9;
@@ -36,6 +46,16 @@ pub enum EvalError {
     /// A non-positive actuator limit or sample rate.
     #[error("{0}")]
     BadSetting(String),
+    /// A run lacks a channel the manifest names.
+    #[error("run `{controller}` has no channel `{channel}`")]
+    MissingRunChannel { controller: String, channel: String },
+    /// The FRF of one run cannot be estimated (record too short for the segment, ...).
+    #[error("run `{controller}`: closed-loop FRF: {source}")]
+    Spectral {
+        controller: String,
+        #[source]
+        source: SpectralError,
+    },
 }
 
 /// Root mean square of `x`.
@@ -258,6 +278,295 @@ pub fn amplification_bands(
     }
     bands.extend(current);
     Ok(bands)
+}
+
+/// The reference run's controller name in a [`RunSet`].
+pub const OPEN_LOOP: &str = "open";
+
+/// The channel holding the observer output error `y - C x_hat` (as `avc simulate` records it).
+pub const OBSERVER_ERROR_CHANNEL: &str = "output_error";
+
+/// Least number of Welch averages the automatic segment length aims for.
+pub const MIN_AVERAGES: usize = 8;
+
+/// How [`evaluate_runs`] judges a run set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnalyzeSettings {
+    /// Welch segment length; `None` = [`auto_nperseg`] of the shortest record.
+    pub nperseg: Option<usize>,
+    /// Half-width of the search window around each mode, relative (0.05 = +-5 %).
+    pub mode_window: f64,
+    /// A closed loop that exceeds the open loop by more than this (dB) is reported as amplifying.
+    pub amplification_db: f64,
+}
+
+impl Default for AnalyzeSettings {
+    fn default() -> Self {
+        AnalyzeSettings {
+            nperseg: None,
+            mode_window: 0.05,
+            amplification_db: 1.0,
+        }
+    }
+}
+
+/// The largest power of two whose Welch estimate with overlap 2/3 still averages at least
+/// [`MIN_AVERAGES`] segments over `len` samples (`K = 1 + (len - n) / (n - round(2n/3))`),
+/// or `None` when not even 8 samples give that many.
+pub fn auto_nperseg(len: usize) -> Option<usize> {
+    let averages = |n: usize| {
+        let step = n - (2.0 * n as f64 / 3.0).round_ties_even() as usize;
+        if len < n {
+            0
+        } else {
+            1 + (len - n) / step
+        }
+    };
+    let mut n = 8usize;
+    if averages(n) < MIN_AVERAGES {
+        return None;
+    }
+    while averages(2 * n) >= MIN_AVERAGES {
+        n *= 2;
+    }
+    Some(n)
+}
+
+/// Saturation statistics of one named actuator.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ActuatorUse {
+    pub actuator: String,
+    #[serde(flatten)]
+    pub saturation: Saturation,
+}
+
+/// A band where the closed loop amplifies: `[start_hz, end_hz]`, worst amplification in dB.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct AmplificationBand {
+    pub start_hz: f64,
+    pub end_hz: f64,
+    pub worst_db: f64,
+}
+
+/// Summary of the ordinary coherence disturbance -> output over the FRF band.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct CoherenceSummary {
+    pub min: f64,
+    pub median: f64,
+    /// Fraction of the lines with coherence above 0.9.
+    pub fraction_above_0_9: f64,
+}
+
+/// The comparison of a run with the open-loop run (absent for the open run itself).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct VersusOpen {
+    /// Time-domain output RMS divided by the open run's.
+    pub rms_ratio: f64,
+    /// [`band_rms_ratio`] over the whole FRF band.
+    pub band_rms_ratio: f64,
+    /// [`attenuation_per_mode`] at the manifest's modes.
+    pub modes: Vec<ModeAttenuation>,
+    /// [`amplification_bands`] above [`AnalyzeSettings::amplification_db`].
+    pub amplification_bands: Vec<AmplificationBand>,
+}
+
+/// The evaluation of one controller's run.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RunResult {
+    pub controller: String,
+    /// Time-domain RMS of the output.
+    pub output_rms: f64,
+    pub actuators: Vec<ActuatorUse>,
+    /// Statistics of [`OBSERVER_ERROR_CHANNEL`] when the run has it.
+    pub observer_error: Option<Stats>,
+    pub coherence: CoherenceSummary,
+    /// `None` for the open run and when the set has no open run.
+    pub versus_open: Option<VersusOpen>,
+}
+
+/// The evaluation of a whole run set, deterministic (no timings, manifest order).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Results {
+    pub scenario: String,
+    pub disturbance: String,
+    pub output: String,
+    pub u_max: f64,
+    pub fs_hz: f64,
+    /// Welch settings of the closed-loop FRFs.
+    pub nperseg: usize,
+    pub noverlap: usize,
+    pub df_hz: f64,
+    /// Averages of the shortest run.
+    pub averages: usize,
+    /// The FRF band (first and last line), Hz.
+    pub band_hz: (f64, f64),
+    pub runs: Vec<RunResult>,
+}
+
+fn coherence_summary(est: &FrfEstimate) -> Result<CoherenceSummary, EvalError> {
+    let mut c: Vec<f64> = est.multiple_coherence[0]
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    if c.is_empty() {
+        return Err(EvalError::Empty("no finite coherence line".into()));
+    }
+    c.sort_by(f64::total_cmp);
+    Ok(CoherenceSummary {
+        min: c[0],
+        median: c[c.len() / 2],
+        fraction_above_0_9: c.iter().filter(|v| **v > 0.9).count() as f64 / c.len() as f64,
+    })
+}
+
+/// Evaluate every run of `set` (paper Section 4): output RMS, actuator saturation, observer error,
+/// closed-loop FRF disturbance -> output with coherence and, against the `open` run when the set
+/// has one, the RMS ratio, the attenuation per mode, the band RMS ratio and the amplifying bands.
+pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results, EvalError> {
+    let m = &set.manifest;
+    let (first, shortest) = match (
+        set.runs.first(),
+        set.runs.iter().map(|(_, r)| r.len()).min(),
+    ) {
+        (Some((_, r)), Some(n)) => (r, n),
+        _ => return Err(EvalError::Empty("the run set has no runs".into())),
+    };
+    let fs = first.fs_hz();
+    let nperseg = match settings.nperseg {
+        Some(n) => n,
+        None => auto_nperseg(shortest).ok_or_else(|| {
+            EvalError::Empty(format!(
+                "runs of {shortest} samples are too short for {MIN_AVERAGES} Welch averages"
+            ))
+        })?,
+    };
+    let config = WelchConfig {
+        nperseg,
+        overlap: Overlap::Fraction(2.0 / 3.0),
+        window: Window::Hann,
+        detrend: Detrend::Constant,
+    };
+    let frfs = set
+        .runs
+        .iter()
+        .map(|(c, rec)| {
+            estimate_frf(
+                rec,
+                &[m.disturbance.as_str()],
+                &[m.output.as_str()],
+                &config,
+                Estimator::H1,
+                None,
+                None,
+            )
+            .map_err(|source| EvalError::Spectral {
+                controller: c.clone(),
+                source,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let open = set
+        .runs
+        .iter()
+        .zip(&frfs)
+        .find(|((c, _), _)| c == OPEN_LOOP)
+        .map(|((c, rec), est)| Ok::<_, EvalError>((rms(channel_of(rec, c, &m.output)?)?, &est.frf)))
+        .transpose()?;
+    let f = frfs[0].frf.freqs_hz();
+    let band_hz = (f[0], f[f.len() - 1]);
+    let runs = set
+        .runs
+        .iter()
+        .zip(&frfs)
+        .map(|((c, rec), est)| {
+            let output_rms = rms(channel_of(rec, c, &m.output)?)?;
+            let actuators = m
+                .actuators
+                .iter()
+                .map(|a| {
+                    Ok(ActuatorUse {
+                        actuator: a.clone(),
+                        saturation: saturation(channel_of(rec, c, a)?, m.u_max, fs)?,
+                    })
+                })
+                .collect::<Result<Vec<_>, EvalError>>()?;
+            let observer_error = rec
+                .channel(OBSERVER_ERROR_CHANNEL)
+                .ok()
+                .map(stats)
+                .transpose()?;
+            let versus_open = match open {
+                Some((open_rms, open_frf)) if c != OPEN_LOOP => Some(VersusOpen {
+                    rms_ratio: output_rms / open_rms,
+                    band_rms_ratio: band_rms_ratio(
+                        open_frf,
+                        &est.frf,
+                        &m.output,
+                        &m.disturbance,
+                        band_hz.0,
+                        band_hz.1,
+                    )?,
+                    modes: attenuation_per_mode(
+                        open_frf,
+                        &est.frf,
+                        &m.output,
+                        &m.disturbance,
+                        &m.modes_hz,
+                        settings.mode_window,
+                    )?,
+                    amplification_bands: amplification_bands(
+                        open_frf,
+                        &est.frf,
+                        &m.output,
+                        &m.disturbance,
+                        settings.amplification_db,
+                    )?
+                    .into_iter()
+                    .map(|(start_hz, end_hz, worst_db)| AmplificationBand {
+                        start_hz,
+                        end_hz,
+                        worst_db,
+                    })
+                    .collect(),
+                }),
+                _ => None,
+            };
+            Ok(RunResult {
+                controller: c.clone(),
+                output_rms,
+                actuators,
+                observer_error,
+                coherence: coherence_summary(est)?,
+                versus_open,
+            })
+        })
+        .collect::<Result<Vec<_>, EvalError>>()?;
+    Ok(Results {
+        scenario: m.scenario.clone(),
+        disturbance: m.disturbance.clone(),
+        output: m.output.clone(),
+        u_max: m.u_max,
+        fs_hz: fs,
+        nperseg,
+        noverlap: frfs[0].noverlap,
+        df_hz: frfs[0].df_hz,
+        averages: frfs.iter().map(|e| e.averages).min().unwrap_or(0),
+        band_hz,
+        runs,
+    })
+}
+
+/// A channel the manifest names (present when the set came from [`crate::runs::read_runs`]).
+fn channel_of<'a>(
+    rec: &'a TimeRecord,
+    controller: &str,
+    name: &str,
+) -> Result<&'a [f64], EvalError> {
+    rec.channel(name).map_err(|_| EvalError::MissingRunChannel {
+        controller: controller.into(),
+        channel: name.into(),
+    })
 }
 
 #[cfg(test)]

@@ -1,5 +1,6 @@
 //! One module per subcommand; each exposes `Args` (clap) and `run(Args) -> CmdResult`.
 
+pub mod analyze;
 pub mod c2d;
 pub mod convert;
 pub mod frf;

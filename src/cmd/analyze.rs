@@ -1,0 +1,99 @@
+//! `avc analyze`: a runs directory -> the numbers that decide (RESULTS.json and a table).
+
+use super::CmdResult;
+use avc_analysis::evaluate::{evaluate_runs, AnalyzeSettings, Results};
+use avc_analysis::runs::read_runs;
+use std::path::PathBuf;
+
+/// Evaluate the runs of one scenario (simulated or recorded): output RMS and its ratio to the
+/// open loop, saturation per actuator, observer error, closed-loop FRF disturbance -> output
+/// (Welch H1, Hann, overlap 2/3) with coherence, attenuation per mode, band RMS ratio and the
+/// bands where the closed loop amplifies.
+///
+/// Example: `avc analyze runs/random -o results/random.json --nperseg 16384`
+#[derive(clap::Args)]
+pub struct Args {
+    /// Runs directory: `manifest.json` and one `<controller>.csv` time record per controller.
+    runs_dir: PathBuf,
+    /// Welch segment length (default: the largest power of two giving at least 8 averages).
+    #[arg(long)]
+    nperseg: Option<usize>,
+    /// Half-width of the peak search around each mode, relative.
+    #[arg(long, default_value_t = AnalyzeSettings::default().mode_window)]
+    mode_window: f64,
+    /// Closed-loop amplification (dB over the open loop) reported as a band.
+    #[arg(long, default_value_t = AnalyzeSettings::default().amplification_db)]
+    amplification_db: f64,
+    /// Output JSON.
+    #[arg(short, long)]
+    out: PathBuf,
+}
+
+pub fn run(a: Args) -> CmdResult {
+    let set = read_runs(&a.runs_dir)?;
+    let inputs: Vec<PathBuf> = std::iter::once(a.runs_dir.join("manifest.json"))
+        .chain(
+            set.manifest
+                .controllers
+                .iter()
+                .map(|c| a.runs_dir.join(format!("{c}.csv"))),
+        )
+        .collect();
+    let refs: Vec<&std::path::Path> = inputs.iter().map(PathBuf::as_path).collect();
+    avc_ident::fsio::ensure_not_input(&a.out, &refs)?;
+    let settings = AnalyzeSettings {
+        nperseg: a.nperseg,
+        mode_window: a.mode_window,
+        amplification_db: a.amplification_db,
+    };
+    let results =
+        evaluate_runs(&set, &settings).map_err(|e| format!("{}: {e}", a.runs_dir.display()))?;
+    let mut json = serde_json::to_string_pretty(&results)?;
+    json.push('\n');
+    avc_ident::fsio::write_atomic(&a.out, json.as_bytes())?;
+    print_table(&results);
+    println!("wrote {}", a.out.display());
+    Ok(())
+}
+
+fn print_table(r: &Results) {
+    println!(
+        "{}: {} -> {}, H1 nperseg {} ({} averages, df {} Hz), {:.1}..{:.1} Hz",
+        r.scenario,
+        r.disturbance,
+        r.output,
+        r.nperseg,
+        r.averages,
+        r.df_hz,
+        r.band_hz.0,
+        r.band_hz.1
+    );
+    println!(
+        "{:<12} {:>11} {:>9} {:>9} {:>9} {:>9} {:>6}  attenuation per mode (dB)",
+        "controller", "rms", "rms/open", "band/open", "sat [s]", "violat.", "coh"
+    );
+    for run in &r.runs {
+        let sat: f64 = run
+            .actuators
+            .iter()
+            .map(|u| u.saturation.time_s)
+            .fold(0.0, f64::max);
+        let viol: usize = run.actuators.iter().map(|u| u.saturation.violations).sum();
+        let (ratio, band, modes) = match &run.versus_open {
+            Some(v) => (
+                format!("{:.4}", v.rms_ratio),
+                format!("{:.4}", v.band_rms_ratio),
+                v.modes
+                    .iter()
+                    .map(|m| format!("{:.1} Hz: {:+.1}", m.freq_hz, m.attenuation_db))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            ),
+            None => ("-".into(), "-".into(), String::new()),
+        };
+        println!(
+            "{:<12} {:>11.4e} {:>9} {:>9} {:>9.3} {:>9} {:>6.3}  {}",
+            run.controller, run.output_rms, ratio, band, sat, viol, run.coherence.median, modes
+        );
+    }
+}
