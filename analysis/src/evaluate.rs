@@ -635,6 +635,25 @@ mod tests {
     }
 
     #[test]
+    fn automatic_segment_length() {
+        // 40000 samples: 8192 gives 1 + 31808 / 2731 = 12 averages, 16384 only 5.
+        assert_eq!(auto_nperseg(40_000), Some(8192));
+        let n = auto_nperseg(40_000).unwrap();
+        let welch = avc_ident::spectral::Welch::new(
+            1000.0,
+            &WelchConfig {
+                nperseg: n,
+                overlap: Overlap::Fraction(2.0 / 3.0),
+                window: Window::Hann,
+                detrend: Detrend::Constant,
+            },
+        )
+        .unwrap();
+        assert_eq!(welch.nsegments(40_000).unwrap(), 12);
+        assert_eq!(auto_nperseg(20), None);
+    }
+
+    #[test]
     fn saturation_and_statistics() {
         let u = [0.0, 100.0, 200.0, -200.0, 200.001, 50.0];
         let s = saturation(&u, 200.0, 2000.0).unwrap();
