@@ -25,6 +25,7 @@ enum Command {
     Design(cmd::design::Args),
     Identify(cmd::identify::Args),
     Rig(cmd::rig::Args),
+    Analyze(cmd::analyze::Args),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +38,7 @@ fn main() -> ExitCode {
         Command::Design(a) => cmd::design::run(a),
         Command::Identify(a) => cmd::identify::run(a),
         Command::Rig(a) => cmd::rig::run(a),
+        Command::Analyze(a) => cmd::analyze::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
