@@ -237,24 +237,15 @@ impl Frf {
 
     /// Keep only the named inputs and outputs, in the order given.
     pub fn select(&self, inputs: &[&str], outputs: &[&str]) -> Result<Frf, FrfError> {
-        let find = |kind: &'static str, names: &[String], wanted: &str| {
-            names
-                .iter()
-                .position(|n| n == wanted)
-                .ok_or_else(|| FrfError::UnknownChannel {
-                    kind,
-                    name: wanted.to_string(),
-                    available: names.join(", "),
-                })
+        let find = |kind, names: &[String], wanted: &[&str]| {
+            crate::lti::find_channels(names, wanted).map_err(|u| FrfError::UnknownChannel {
+                kind,
+                name: u.name,
+                available: u.available,
+            })
         };
-        let iu = inputs
-            .iter()
-            .map(|n| find("input", &self.inputs, n))
-            .collect::<Result<Vec<_>, _>>()?;
-        let iy = outputs
-            .iter()
-            .map(|n| find("output", &self.outputs, n))
-            .collect::<Result<Vec<_>, _>>()?;
+        let iu = find("input", &self.inputs, inputs)?;
+        let iy = find("output", &self.outputs, outputs)?;
         let h = self
             .h
             .iter()

@@ -296,24 +296,15 @@ impl StateSpace {
 
     /// Keep only the named inputs and outputs (in the order given); states unchanged.
     pub fn select(&self, inputs: &[&str], outputs: &[&str]) -> Result<StateSpace, LtiError> {
-        let find = |kind: &'static str, names: &[String], wanted: &str| {
-            names
-                .iter()
-                .position(|n| n == wanted)
-                .ok_or_else(|| LtiError::UnknownChannel {
-                    kind,
-                    name: wanted.to_string(),
-                    available: names.join(", "),
-                })
+        let find = |kind, names: &[String], wanted: &[&str]| {
+            find_channels(names, wanted).map_err(|u| LtiError::UnknownChannel {
+                kind,
+                name: u.name,
+                available: u.available,
+            })
         };
-        let iu = inputs
-            .iter()
-            .map(|n| find("input", &self.inputs, n))
-            .collect::<Result<Vec<_>, _>>()?;
-        let iy = outputs
-            .iter()
-            .map(|n| find("output", &self.outputs, n))
-            .collect::<Result<Vec<_>, _>>()?;
+        let iu = find("input", &self.inputs, inputs)?;
+        let iy = find("output", &self.outputs, outputs)?;
         let n = self.nstates();
         let b = Mat::from_fn(n, iu.len(), |i, j| self.b[(i, iu[j])]);
         let c = Mat::from_fn(iy.len(), n, |i, j| self.c[(iy[i], j)]);
@@ -396,6 +387,29 @@ impl StateSpace {
             })
             .collect()
     }
+}
+
+/// A channel name that a list does not contain, with the names it does contain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnknownName {
+    pub name: String,
+    pub available: String,
+}
+
+/// Positions of the `wanted` channel names in `names`, in the order wanted.
+pub fn find_channels(names: &[String], wanted: &[&str]) -> Result<Vec<usize>, UnknownName> {
+    wanted
+        .iter()
+        .map(|w| {
+            names
+                .iter()
+                .position(|n| n == w)
+                .ok_or_else(|| UnknownName {
+                    name: w.to_string(),
+                    available: names.join(", "),
+                })
+        })
+        .collect()
 }
 
 /// Group poles into modes: one [`Mode`] per conjugate pair (taken from the member with
