@@ -387,14 +387,9 @@ mod tests {
         assert!((s.p[(0, 0)] - (2.0 + 5f64.sqrt())).abs() < 1e-13);
     }
 
-    #[test]
-    fn unstabilisable_pair_is_a_named_error() {
-        // The unstable mode 1.5 is not reachable from u.
-        let a = mat(&[&[1.5, 0.0], &[0.0, 0.5]]);
-        let b = mat(&[&[0.0], &[1.0]]);
-        let q = Mat::<f64>::identity(2, 2);
-        let r = mat(&[&[1.0]]);
-        let e = dare(&a, &b, &q, &r).unwrap_err();
+    /// `dare(a, b, q, 1)` must fail with one of the two "no stabilising solution" errors.
+    fn assert_no_stabilising_solution(a: &Mat<f64>, b: &Mat<f64>, q: &Mat<f64>) {
+        let e = dare(a, b, q, &mat(&[&[1.0]])).unwrap_err();
         assert!(
             matches!(
                 e,
@@ -405,20 +400,21 @@ mod tests {
     }
 
     #[test]
+    fn unstabilisable_pair_is_a_named_error() {
+        // The unstable mode 1.5 is not reachable from u.
+        let a = mat(&[&[1.5, 0.0], &[0.0, 0.5]]);
+        let b = mat(&[&[0.0], &[1.0]]);
+        let q = Mat::<f64>::identity(2, 2);
+        assert_no_stabilising_solution(&a, &b, &q);
+    }
+
+    #[test]
     fn unobservable_mode_on_the_unit_circle_is_a_named_error() {
         // z = 1 is stabilisable but not seen by Q: no stabilising solution exists.
         let a = mat(&[&[1.0, 0.0], &[0.0, 0.5]]);
         let b = mat(&[&[1.0], &[1.0]]);
         let q = mat(&[&[0.0, 0.0], &[0.0, 1.0]]);
-        let r = mat(&[&[1.0]]);
-        let e = dare(&a, &b, &q, &r).unwrap_err();
-        assert!(
-            matches!(
-                e,
-                RiccatiError::NoConvergence { .. } | RiccatiError::NotStabilising { .. }
-            ),
-            "{e}"
-        );
+        assert_no_stabilising_solution(&a, &b, &q);
     }
 
     #[test]
