@@ -9,6 +9,7 @@ use crate::internal_model::{AugmentedSystem, InternalModel, InternalModelError, 
 use crate::kalman::{steady_state, KalmanError, KalmanTuning};
 use crate::mpc::constraints::{ConstraintError, ConstraintSettings, InputConstraints};
 use crate::mpc::design::{MpcDesign, MpcDesignError, MpcSettings};
+use crate::mpc::rollout::SaturationSettings;
 use crate::riccati::RiccatiError;
 use crate::rls::{FeedForward, RlsError};
 use avc_ident::discretize::{c2d, Method};
@@ -86,6 +87,8 @@ pub struct DesignConfig {
     pub observer: ObserverSettings,
     /// RLS disturbance feed-forward.
     pub drc: DrcSettings,
+    /// What the MPC does while the actuators saturate (issue 7).
+    pub saturation: SaturationSettings,
 }
 
 impl Default for DesignConfig {
@@ -98,6 +101,7 @@ impl Default for DesignConfig {
             constraints: ConstraintSettings::default(),
             observer: ObserverSettings::default(),
             drc: DrcSettings::default(),
+            saturation: SaturationSettings::default(),
         }
     }
 }
@@ -245,6 +249,18 @@ impl RepetitiveDesign {
                 field: "drc",
                 problem: "lambda must lie in (0, 1] and p0 > 0".to_string(),
             });
+        }
+        let sat = &config.saturation;
+        for (field, v) in [
+            ("saturation.hold", sat.hold),
+            ("saturation.patience", sat.patience),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(DesignError::BadConfig {
+                    field,
+                    problem: format!("must be finite and >= 0, found {v}"),
+                });
+            }
         }
         let dp = DiscretePlant::new(plant, config.ts, &config.disturbance_inputs)?;
         let selection = ModeSelection::parse(&config.internal_model)?;

@@ -16,8 +16,17 @@
 //!
 //! The observer update is deferred to the next step so that a saturating actuator stage can
 //! report the input really applied before it enters the internal-model filter and the observer.
+//!
+//! Saturation handling ([`SaturationHandling`], `control/INTERPRETATION.md` item 21): `Paper`
+//! stops here. `Rollout` (the default) clamps the command to the limits itself and records the
+//! clamped value as applied, and hands the actuators to the open-loop rollout
+//! ([`RolloutFallback`]) as soon as step 3 finds the unconstrained move violating a constraint;
+//! the MPC keeps running on the applied input (observer, `Gamma^-1` history) and takes over
+//! again after `hold` seconds in which its unconstrained move stayed within the limits.
 
 use super::constraints::InputConstraints;
+use super::rollout::{RolloutError, RolloutFallback};
+pub use super::rollout::SaturationHandling;
 use crate::controller::{Controller, Telemetry};
 use crate::design::RepetitiveDesign;
 use crate::kalman::{steady_state, GainSchedule, KalmanError, Observer};
@@ -38,6 +47,12 @@ pub struct RuntimeOptions {
     pub constrained: bool,
     /// Hildreth iteration limit and stopping rule.
     pub qp: HildrethSettings,
+    /// Paper (first-move QP only) or the rollout fallback under saturation.
+    pub saturation: SaturationHandling,
+    /// Steps without constraint violation before the MPC takes over from the fallback.
+    pub hold_steps: usize,
+    /// Net violating steps before the fallback takes over.
+    pub patience_steps: usize,
 }
 
 impl RuntimeOptions {
@@ -48,6 +63,9 @@ impl RuntimeOptions {
             time_varying_observer: d.config.observer.time_varying,
             constrained: d.constraints.horizon > 0,
             qp: HildrethSettings::default(),
+            saturation: d.config.saturation.handling,
+            hold_steps: (d.config.saturation.hold / d.config.ts).round() as usize,
+            patience_steps: (d.config.saturation.patience / d.config.ts).round() as usize,
         }
     }
 }
@@ -64,6 +82,9 @@ pub enum ControllerBuildError {
     /// RLS set-up.
     #[error("rls: {0}")]
     Rls(#[from] RlsError),
+    /// The saturation fallback.
+    #[error("saturation fallback: {0}")]
+    Rollout(#[from] RolloutError),
     /// `Omega` could not be inverted.
     #[error("the MPC Hessian Omega is singular")]
     SingularHessian,
@@ -106,6 +127,10 @@ pub struct QpStats {
     pub calls: u64,
     /// Of those, the ones that hit the iteration limit or found conflicting constraints.
     pub not_converged: u64,
+    /// Steps at which the rollout fallback drove the actuators.
+    pub fallback_steps: u64,
+    /// Hand-overs from the MPC to the fallback.
+    pub fallback_entries: u64,
 }
 
 /// The online repetitive MPC (optionally with DRC). Built from a [`RepetitiveDesign`].
@@ -127,7 +152,11 @@ pub struct RepetitiveMpc {
     qp: Hildreth,
     estimator: DisturbanceEstimator,
     feed_forward: FeedForward,
+    fallback: RolloutFallback,
     // state
+    in_fallback: bool,
+    calm_steps: usize,
+    violating_steps: usize,
     started: bool,
     u_past: Vec<f64>,
     applied_past: Vec<f64>,
@@ -188,6 +217,17 @@ impl RepetitiveMpc {
             },
         )?;
         let feed_forward = FeedForward::new(d.plant.sys.b(), &d.plant.h)?;
+        let o = &d.config.observer;
+        let fallback = RolloutFallback::new(
+            d.plant.sys.a(),
+            d.plant.sys.b(),
+            d.plant.sys.c(),
+            &d.plant.h,
+            d.config.mpc.q_weight,
+            d.config.mpc.r_weight,
+            &d.constraints.umax,
+            (o.qf_b, o.qf_i, o.rf),
+        )?;
         let r = d.plant.h.ncols();
         let rows = d.constraints.nrows();
         Ok(RepetitiveMpc {
@@ -206,6 +246,10 @@ impl RepetitiveMpc {
             qp,
             estimator,
             feed_forward,
+            fallback,
+            in_fallback: false,
+            calm_steps: 0,
+            violating_steps: 0,
             started: false,
             u_past: vec![0.0; nw * m],
             applied_past: vec![0.0; nw * m],
@@ -261,6 +305,7 @@ impl RepetitiveMpc {
         push_history(&mut self.applied_past, m, &self.pending_applied);
         push_history(&mut self.u_past, m, &self.pending_mpc);
         self.observer.propagate(self.uf.as_slice());
+        self.fallback.applied(&self.pending_applied);
         if self.opts.drc {
             self.update_drc();
         }
@@ -287,12 +332,13 @@ impl RepetitiveMpc {
         push_history(&mut self.x_plant_past, n, &self.x_plant_new);
     }
 
-    /// The MPC move `eta` for the current `X_hat`.
-    fn solve_move(&mut self) {
+    /// The MPC move `eta` for the current `X_hat`; whether the unconstrained move violated a
+    /// constraint. With `solve = false` (the fallback drives) the QP is skipped.
+    fn solve_move(&mut self, solve: bool) -> bool {
         let x_hat = self.observer.predicted();
         gemv_slice(&mut self.eta, -1.0, &self.k_eta, x_hat);
         if !self.opts.constrained || self.b.is_empty() {
-            return;
+            return false;
         }
         self.constraints
             .fill_bounds(&self.u_past, &self.u_ff, &mut self.b);
@@ -302,8 +348,8 @@ impl RepetitiveMpc {
             .iter()
             .zip(&self.b)
             .any(|(mx, b)| *mx > *b + 1e-12 * b.abs().max(1.0));
-        if !violated {
-            return;
+        if !violated || !solve {
+            return violated;
         }
         self.stats.calls += 1;
         gemv_slice(&mut self.f, 1.0, &self.psi, self.observer.predicted());
@@ -317,6 +363,38 @@ impl RepetitiveMpc {
             // non-finite data (a diverged loop): keep the unconstrained move, flag it
             Err(_) => self.stats.not_converged += 1,
         }
+        true
+    }
+
+    /// Whether the rollout fallback drives the actuators now.
+    pub fn fallback_active(&self) -> bool {
+        self.in_fallback
+    }
+
+    /// Rollout hand-over logic for this step, given whether the MPC's move violated a
+    /// constraint; true if the fallback drives the actuators.
+    fn select_fallback(&mut self, violated: bool) -> bool {
+        if self.opts.saturation == SaturationHandling::Paper {
+            return false;
+        }
+        if violated {
+            self.calm_steps = 0;
+            self.violating_steps += 1;
+            if !self.in_fallback && self.violating_steps > self.opts.patience_steps {
+                self.in_fallback = true;
+                self.stats.fallback_entries += 1;
+            }
+        } else {
+            self.violating_steps = self.violating_steps.saturating_sub(1);
+            if self.in_fallback {
+                self.calm_steps += 1;
+                if self.calm_steps >= self.opts.hold_steps {
+                    self.in_fallback = false;
+                    self.violating_steps = 0;
+                }
+            }
+        }
+        self.in_fallback
     }
 }
 
@@ -346,6 +424,10 @@ impl Controller for RepetitiveMpc {
         }
         self.x_plant.fill(0.0);
         self.d_hat.fill(0.0);
+        self.fallback.reset();
+        self.in_fallback = false;
+        self.calm_steps = 0;
+        self.violating_steps = 0;
         self.stats = QpStats::default();
         self.qp.reset();
         self.estimator.reset();
@@ -357,16 +439,35 @@ impl Controller for RepetitiveMpc {
         }
         self.started = true;
         self.observer.measure(y);
-        self.solve_move();
-        self.uf.gemv(1.0, &self.lb0, &self.eta, 0.0);
+        let rollout = self.opts.saturation == SaturationHandling::Rollout;
+        if rollout {
+            self.fallback.measure(y);
+        }
+        let violated = self.solve_move(!(rollout && self.in_fallback));
+        let use_fallback = rollout && self.select_fallback(violated);
+        if use_fallback {
+            self.stats.fallback_steps += 1;
+        }
         let m = self.m;
-        for (i, ui) in u.iter_mut().enumerate().take(m) {
-            let mut v = self.uf[i];
-            for l in 1..=self.nw {
-                v -= self.alpha[l] * self.u_past[(l - 1) * m + i];
+        if !use_fallback {
+            self.uf.gemv(1.0, &self.lb0, &self.eta, 0.0);
+            for i in 0..m {
+                let mut v = self.uf[i];
+                for l in 1..=self.nw {
+                    v -= self.alpha[l] * self.u_past[(l - 1) * m + i];
+                }
+                self.pending_applied[i] = v + self.u_ff[i];
             }
-            self.pending_mpc[i] = v;
-            self.pending_applied[i] = v + self.u_ff[i];
+        }
+        for (i, ui) in u.iter_mut().enumerate().take(m) {
+            if use_fallback {
+                self.pending_applied[i] = self.fallback.command()[i];
+            }
+            if rollout {
+                let lim = self.constraints.umax[i];
+                self.pending_applied[i] = self.pending_applied[i].clamp(-lim, lim);
+            }
+            self.pending_mpc[i] = self.pending_applied[i] - self.u_ff[i];
             *ui = self.pending_applied[i];
         }
     }
