@@ -94,7 +94,9 @@ impl Bench {
     }
 
     fn pulse(a: f64) -> Vec<f64> {
-        (0..STEPS).map(|k| if k < PULSE_OFF { a } else { 0.0 }).collect()
+        (0..STEPS)
+            .map(|k| if k < PULSE_OFF { a } else { 0.0 })
+            .collect()
     }
 
     /// Pulse amplitude at which the unconstrained MPC's peak |u| is 200 V.
@@ -153,6 +155,9 @@ fn rollout_removes_the_overload_limit_cycle_and_keeps_the_linear_range() {
     // linear range: the pulse at half the full-voltage amplitude never saturates
     let p = bench.row(0.5 * a200, SaturationHandling::Paper);
     let r = bench.row(0.5 * a200, SaturationHandling::Rollout);
-    println!("0.5x: paper RMS ratio {:.6}, rollout {:.6}", p.ratio, r.ratio);
+    println!(
+        "0.5x: paper RMS ratio {:.6}, rollout {:.6}",
+        p.ratio, r.ratio
+    );
     assert!((r.ratio / p.ratio - 1.0).abs() < 0.01);
 }

@@ -25,8 +25,8 @@
 //! again after `hold` seconds in which its unconstrained move stayed within the limits.
 
 use super::constraints::InputConstraints;
-use super::rollout::{RolloutError, RolloutFallback};
 pub use super::rollout::SaturationHandling;
+use super::rollout::{RolloutError, RolloutFallback};
 use crate::controller::{Controller, Telemetry};
 use crate::design::RepetitiveDesign;
 use crate::kalman::{steady_state, GainSchedule, KalmanError, Observer};
