@@ -6,7 +6,7 @@
 
 use avc_control::controller::Controller;
 use avc_control::design::{DesignConfig, RepetitiveDesign};
-use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions};
+use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions, SaturationHandling};
 use avc_ident::model_io::read_model;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT};
@@ -70,6 +70,14 @@ fn bench_steps(c: &mut Criterion) {
         opts.constrained = false;
         let mut ctl = RepetitiveMpc::new(&d, opts).unwrap();
         c.bench_function(&format!("step_unconstrained_{na}_states"), |b| {
+            b.iter_custom(|iters| closed_loop_steps(&mut ctl, &d, 1.0, iters))
+        });
+        // the same with the paper's saturation handling (no rollout fallback estimator)
+        let mut paper = RuntimeOptions::from_design(&d);
+        paper.constrained = false;
+        paper.saturation = SaturationHandling::Paper;
+        let mut ctl = RepetitiveMpc::new(&d, paper).unwrap();
+        c.bench_function(&format!("step_unconstrained_{na}_states_paper"), |b| {
             b.iter_custom(|iters| closed_loop_steps(&mut ctl, &d, 1.0, iters))
         });
         // amplitude chosen so the first-move constraints are active at most samples

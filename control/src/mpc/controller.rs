@@ -305,7 +305,9 @@ impl RepetitiveMpc {
         push_history(&mut self.applied_past, m, &self.pending_applied);
         push_history(&mut self.u_past, m, &self.pending_mpc);
         self.observer.propagate(self.uf.as_slice());
-        self.fallback.applied(&self.pending_applied);
+        if self.opts.saturation == SaturationHandling::Rollout {
+            self.fallback.applied(&self.pending_applied);
+        }
         if self.opts.drc {
             self.update_drc();
         }
@@ -445,11 +447,12 @@ impl Controller for RepetitiveMpc {
         }
         let violated = self.solve_move(!(rollout && self.in_fallback));
         let use_fallback = rollout && self.select_fallback(violated);
+        let m = self.m;
         if use_fallback {
             self.stats.fallback_steps += 1;
-        }
-        let m = self.m;
-        if !use_fallback {
+            let cmd = self.fallback.command();
+            self.pending_applied[..m].copy_from_slice(&cmd[..m]);
+        } else {
             self.uf.gemv(1.0, &self.lb0, &self.eta, 0.0);
             for i in 0..m {
                 let mut v = self.uf[i];
@@ -460,9 +463,6 @@ impl Controller for RepetitiveMpc {
             }
         }
         for (i, ui) in u.iter_mut().enumerate().take(m) {
-            if use_fallback {
-                self.pending_applied[i] = self.fallback.command()[i];
-            }
             if rollout {
                 let lim = self.constraints.umax[i];
                 self.pending_applied[i] = self.pending_applied[i].clamp(-lim, lim);

@@ -163,9 +163,13 @@ impl RolloutFallback {
         self.u.fill(0.0);
     }
 
-    /// Take `y(k)` and compute the rollout command ([`RolloutFallback::command`]).
+    /// Take `y(k)` (the estimator's measurement update; cheap, run at every step).
     pub fn measure(&mut self, y: &[f64]) {
         self.observer.measure(y);
+    }
+
+    /// The rollout command for the last measured `y(k)` (solves the box QP).
+    pub fn command(&mut self) -> &[f64] {
         let x = self.observer.filtered();
         for i in 0..self.f.len() {
             self.f[i] = (0..x.len()).map(|j| self.g[(i, j)] * x[j]).sum();
@@ -175,10 +179,6 @@ impl RolloutFallback {
             // non-finite data (a diverged loop): the open loop itself
             Err(_) => self.u.fill(0.0),
         }
-    }
-
-    /// The command of the last [`RolloutFallback::measure`].
-    pub fn command(&self) -> &[f64] {
         &self.u
     }
 
