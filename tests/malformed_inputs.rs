@@ -33,9 +33,24 @@ fn refuse(
     out_file: &str,
     existing_out: Option<&[u8]>,
 ) -> String {
+    refuse_files(name, &[(file, input)], file, args, out_file, existing_out)
+}
+
+/// [`refuse`] with several input files: `{in}` is the first, `{dir}` the case folder; the
+/// message must contain `named` (a file name).
+fn refuse_files(
+    name: &str,
+    files: &[(&str, &[u8])],
+    named: &str,
+    args: &[&str],
+    out_file: &str,
+    existing_out: Option<&[u8]>,
+) -> String {
     let dir = case_dir(name);
-    let inp = dir.join(file);
-    std::fs::write(&inp, input).unwrap();
+    for (file, input) in files {
+        std::fs::write(dir.join(file), input).unwrap();
+    }
+    let inp = dir.join(files[0].0);
     let out = dir.join(out_file);
     if let Some(b) = existing_out {
         std::fs::write(&out, b).unwrap();
@@ -46,6 +61,7 @@ fn refuse(
         .map(|a| {
             a.replace("{in}", inp.to_str().unwrap())
                 .replace("{out}", out.to_str().unwrap())
+                .replace("{dir}", dir.to_str().unwrap())
         })
         .collect();
     let o = Command::new(env!("CARGO_BIN_EXE_avc"))
@@ -66,14 +82,20 @@ fn refuse(
     );
     assert!(stderr.starts_with("avc: "), "{name}: {stderr}");
     assert!(
-        stderr.contains(file),
-        "{name}: the message names the file: {stderr}"
+        stderr.contains(named),
+        "{name}: the message names {named}: {stderr}"
     );
     assert_eq!(listing(&dir), before, "{name}: files created or removed");
     if let Some(b) = existing_out {
         assert_eq!(std::fs::read(&out).unwrap(), b, "{name}: output changed");
     }
-    assert_eq!(std::fs::read(&inp).unwrap(), input, "{name}: input changed");
+    for (file, input) in files {
+        assert_eq!(
+            std::fs::read(dir.join(file)).unwrap(),
+            *input,
+            "{name}: input {file} changed"
+        );
+    }
     std::fs::remove_dir_all(&dir).unwrap();
     stderr
 }
@@ -484,4 +506,167 @@ fn outputs_never_replace_inputs_or_earlier_results() {
         None,
     );
     assert!(e.contains("extension"), "{e}");
+}
+
+// ---------------------------------------------------------------- frf, identify, analyze inputs
+
+#[test]
+fn frf_refuses_bad_time_records_in_any_format() {
+    let args = |extra: &'static [&'static str]| {
+        [
+            &[
+                "frf",
+                "--input",
+                "{in}",
+                "--excitation",
+                "u",
+                "--response",
+                "y",
+            ][..],
+            extra,
+            &["-o", "{out}"],
+        ]
+        .concat()
+    };
+    let earlier: &[u8] = b"freq_hz,y/u.re,y/u.im\n1,1,1\n";
+    let good = mat_matrix();
+    let cases: [(&str, &str, &[u8], &[&str], &str); 6] = [
+        (
+            "frf_uff_holds_an_frf",
+            "r.uff",
+            good_uff().into_bytes().leak(),
+            &[],
+            "time",
+        ),
+        (
+            "frf_uff_cut",
+            "r.uff",
+            b"    -1\n    58\nFRF\n",
+            &[],
+            "record",
+        ),
+        (
+            "frf_mat_cut",
+            "r.mat",
+            good[..good.len() - 5].to_vec().leak(),
+            &[],
+            "truncated",
+        ),
+        ("frf_mat_no_rate", "r.mat", good.clone().leak(), &[], "--fs"),
+        (
+            "frf_mat_unknown_variable",
+            "r.mat",
+            good.clone().leak(),
+            &["--variable", "q", "--fs", "100"],
+            "`q`",
+        ),
+        (
+            "frf_csv_read_as_mat",
+            "r.csv",
+            b"time_s,u,y\n0,1,2\n1,2,3\n",
+            &["--format", "mat"],
+            "header",
+        ),
+    ];
+    for (name, file, input, extra, expect) in cases {
+        let extra: &'static [&'static str] = extra.to_vec().leak();
+        let e = refuse(name, file, input, &args(extra), "frf.csv", Some(earlier));
+        assert!(e.contains(expect), "{name}: {e}");
+    }
+}
+
+#[test]
+fn identify_refuses_bad_frf_files_in_any_format() {
+    let earlier: &[u8] = b"{\"earlier\": true}\n";
+    let time = uff58(1, R7, DATA);
+    let coh_only = uff58(6, R7, DATA);
+    let good = good_uff();
+    let cases: [(&str, &str, &[u8], &str); 5] = [
+        ("identify_uff_time_only", "h.uff", time.as_bytes(), "FRF"),
+        (
+            "identify_uff_coherence_only",
+            "h.uff",
+            coh_only.as_bytes(),
+            "FRF",
+        ),
+        (
+            "identify_uff_no_close",
+            "h.uff",
+            &good.as_bytes()[..good.len() - 7],
+            "no closing",
+        ),
+        ("identify_mat", "h.mat", b"MATLAB 5.0", "CSV or UFF"),
+        (
+            "identify_unknown_extension",
+            "h.frf",
+            good.as_bytes(),
+            "extension",
+        ),
+    ];
+    for (name, file, input, expect) in cases {
+        let e = refuse(
+            name,
+            file,
+            input,
+            &["identify", "--frf", "{in}", "--order", "2", "-o", "{out}"],
+            "model.json",
+            Some(earlier),
+        );
+        assert!(e.contains(expect), "{name}: {e}");
+    }
+}
+
+#[test]
+fn analyze_refuses_ambiguous_or_bad_run_files() {
+    let manifest: &[u8] = br#"{"scenario":"lab","controllers":["open"],"disturbance":"u","output":"y","actuators":[],"u_max":200.0}"#;
+    let run_csv: &[u8] = b"time_s,u,y\n0,1,2\n0.001,2,3\n0.002,1,1\n";
+    let earlier: &[u8] = b"{\"earlier\": true}\n";
+    let good = mat_matrix();
+    // (case, files besides the manifest, extra arguments, the file named, expected text)
+    let cases: [(&str, Vec<(&str, &[u8])>, &[&str], &str, &str); 5] = [
+        (
+            "analyze_two_run_files",
+            vec![
+                ("open.csv", run_csv),
+                ("open.uff", good_uff().into_bytes().leak()),
+            ],
+            &[],
+            "open.uff",
+            "more than one run file",
+        ),
+        (
+            "analyze_no_run_file",
+            vec![("open.csv", run_csv)],
+            &["--format", "mat"],
+            "open.mat",
+            "no run file",
+        ),
+        (
+            "analyze_bad_uff_run",
+            vec![("open.uff", b"garbage\n".as_slice())],
+            &[],
+            "open.uff",
+            "expected `-1`",
+        ),
+        (
+            "analyze_mat_run_cut",
+            vec![("open.mat", good[..good.len() - 5].to_vec().leak())],
+            &[],
+            "open.mat",
+            "truncated",
+        ),
+        (
+            "analyze_uff_run_is_an_frf",
+            vec![("open.unv", good_uff().into_bytes().leak())],
+            &[],
+            "open.unv",
+            "time",
+        ),
+    ];
+    for (name, mut files, extra, named, expect) in cases {
+        files.push(("manifest.json", manifest));
+        let args = [&["analyze", "{dir}"][..], extra, &["-o", "{out}"]].concat();
+        let e = refuse_files(name, &files, named, &args, "results.json", Some(earlier));
+        assert!(e.contains(expect), "{name}: {e}");
+    }
 }

@@ -4,7 +4,8 @@
 //! The same layout serves simulated runs (`avc simulate`) and a user's recorded lab runs, so
 //! both go through the same evaluation (`avc analyze`).
 
-use avc_ident::record::{read_record, write_record, RecordFileError, TimeRecord};
+use avc_ident::import::{self, Format, ImportError, RecordOptions};
+use avc_ident::record::{write_record, RecordFileError, TimeRecord};
 use std::path::{Path, PathBuf};
 
 /// Which channel is what, and the settings needed to judge the runs.
@@ -13,7 +14,8 @@ use std::path::{Path, PathBuf};
 pub struct Manifest {
     /// Scenario name (`pulse`, `chirp`, `random`, `saturation`, or a user's label).
     pub scenario: String,
-    /// Controllers, one run file `<name>.csv` each; `open` (if present) is the reference.
+    /// Controllers, one run file `<name>.csv` (or `.uff`, `.unv`, `.mat`) each; `open` (if
+    /// present) is the reference.
     pub controllers: Vec<String>,
     /// The disturbance channel (e.g. `shaker`).
     pub disturbance: String,
@@ -49,6 +51,8 @@ pub enum RunsError {
     },
     #[error("{path}: {msg}")]
     Invalid { path: PathBuf, msg: String },
+    #[error(transparent)]
+    Import(#[from] ImportError),
     #[error(transparent)]
     Record(#[from] RecordFileError),
     #[error(transparent)]
@@ -106,8 +110,47 @@ fn check(manifest: &Manifest, runs: &[(String, TimeRecord)], path: &Path) -> Res
     Ok(())
 }
 
-/// Read `dir/manifest.json` and every `dir/<controller>.csv` it lists.
-pub fn read_runs(dir: &Path) -> Result<RunSet, RunsError> {
+/// The extensions a run file may have, in the order they are looked for.
+const RUN_EXTENSIONS: [&str; 4] = ["csv", "uff", "unv", "mat"];
+
+/// The run file of `controller` in `dir`: `<controller>.csv`, `.uff`, `.unv` or `.mat`, whichever
+/// exists (with `format` other than [`Format::Auto`], only that format's extensions); an error if
+/// none or more than one exists.
+pub fn run_file(dir: &Path, controller: &str, format: Format) -> Result<PathBuf, RunsError> {
+    let candidates: Vec<PathBuf> = RUN_EXTENSIONS
+        .iter()
+        .map(|ext| dir.join(format!("{controller}.{ext}")))
+        .filter(|p| format == Format::Auto || import::resolve(p, Format::Auto).ok() == Some(format))
+        .collect();
+    let found: Vec<&PathBuf> = candidates.iter().filter(|p| p.is_file()).collect();
+    let names = |ps: &[&PathBuf]| {
+        ps.iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    match found.as_slice() {
+        [one] => Ok((*one).clone()),
+        [] => Err(RunsError::Invalid {
+            path: dir.to_path_buf(),
+            msg: format!(
+                "no run file for controller `{controller}` (looked for {})",
+                names(&candidates.iter().collect::<Vec<_>>())
+            ),
+        }),
+        many => Err(RunsError::Invalid {
+            path: dir.to_path_buf(),
+            msg: format!(
+                "controller `{controller}` has more than one run file ({}); keep one or give --format",
+                names(many)
+            ),
+        }),
+    }
+}
+
+/// Read `dir/manifest.json` and the run file of every controller it lists (see [`run_file`];
+/// `opts` for MAT numeric matrices).
+pub fn read_runs(dir: &Path, format: Format, opts: &RecordOptions) -> Result<RunSet, RunsError> {
     let mpath = dir.join("manifest.json");
     let text = std::fs::read_to_string(&mpath).map_err(|source| RunsError::Io {
         path: mpath.clone(),
@@ -122,7 +165,10 @@ pub fn read_runs(dir: &Path) -> Result<RunSet, RunsError> {
     let runs = manifest
         .controllers
         .iter()
-        .map(|c| Ok((c.clone(), read_record(&dir.join(format!("{c}.csv")))?)))
+        .map(|c| {
+            let path = run_file(dir, c, format)?;
+            Ok((c.clone(), import::read_record(&path, format, opts)?))
+        })
         .collect::<Result<Vec<_>, RunsError>>()?;
     check(&manifest, &runs, &mpath)?;
     Ok(RunSet { manifest, runs })
@@ -152,6 +198,7 @@ pub fn write_runs(set: &RunSet, dir: &Path) -> Result<(), RunsError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use avc_ident::uff::Encoding;
 
     fn record(scale: f64) -> TimeRecord {
         let n = 100;
@@ -190,9 +237,28 @@ mod tests {
             runs: vec![("open".into(), record(1.0)), ("mpc".into(), record(0.5))],
         };
         write_runs(&set, &dir).unwrap();
-        let back = read_runs(&dir).unwrap();
+        let back = read_runs(&dir, Format::Auto, &RecordOptions::default()).unwrap();
         assert_eq!(back.manifest, manifest);
         assert_eq!(back.run("mpc").unwrap(), &record(0.5));
+        // A second run file for `mpc` (binary UFF, doubles): ambiguous unless a format is given.
+        let auto = RecordOptions::default();
+        let uff = dir.join("mpc.uff");
+        let data = import::Data::Record(record(0.5));
+        import::write_data(&data, &uff, Format::Auto, Encoding::Binary, &[]).unwrap();
+        let e = read_runs(&dir, Format::Auto, &auto).unwrap_err();
+        assert!(e.to_string().contains("more than one run file"), "{e}");
+        let e = read_runs(&dir, Format::Uff, &auto).unwrap_err();
+        assert!(
+            e.to_string().contains("no run file for controller `open`"),
+            "{e}"
+        );
+        assert_eq!(read_runs(&dir, Format::Csv, &auto).unwrap().runs, back.runs);
+        std::fs::remove_file(dir.join("mpc.csv")).unwrap();
+        let mixed = read_runs(&dir, Format::Auto, &auto).unwrap();
+        assert_eq!(
+            mixed.run("mpc").unwrap().channel("ldv").unwrap(),
+            record(0.5).channel("ldv").unwrap()
+        );
         let bad = RunSet {
             manifest: Manifest {
                 output: "acc".into(),
@@ -204,7 +270,7 @@ mod tests {
         assert!(e.to_string().contains("unknown channel `acc`"), "{e}");
         std::fs::write(dir.join("manifest.json"), "{\"scenario\": 3}").unwrap();
         assert!(matches!(
-            read_runs(&dir),
+            read_runs(&dir, Format::Auto, &RecordOptions::default()),
             Err(RunsError::Manifest { line: 1, .. })
         ));
         std::fs::remove_dir_all(&dir).unwrap();

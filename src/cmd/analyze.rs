@@ -1,8 +1,9 @@
 //! `avc analyze`: a runs directory -> the numbers that decide (RESULTS.json and a table).
 
+use super::input::{FormatArg, MatArgs};
 use super::CmdResult;
 use avc_analysis::evaluate::{evaluate_runs, AnalyzeSettings, Results};
-use avc_analysis::runs::read_runs;
+use avc_analysis::runs::{read_runs, run_file};
 use std::path::PathBuf;
 
 /// Evaluate the runs of one scenario (simulated or recorded): output RMS and its ratio to the
@@ -13,8 +14,13 @@ use std::path::PathBuf;
 /// Example: `avc analyze runs/random -o results/random.json --nperseg 16384`
 #[derive(clap::Args)]
 pub struct Args {
-    /// Runs directory: `manifest.json` and one `<controller>.csv` time record per controller.
+    /// Runs directory: `manifest.json` and one time record per controller, `<controller>.csv`,
+    /// `.uff`, `.unv` or `.mat` (whichever exists; only one may).
     runs_dir: PathBuf,
+    #[command(flatten)]
+    format: FormatArg,
+    #[command(flatten)]
+    mat: MatArgs,
     /// Welch segment length (default: the largest power of two giving at least 8 averages).
     #[arg(long)]
     nperseg: Option<usize>,
@@ -30,15 +36,11 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> CmdResult {
-    let set = read_runs(&a.runs_dir)?;
-    let inputs: Vec<PathBuf> = std::iter::once(a.runs_dir.join("manifest.json"))
-        .chain(
-            set.manifest
-                .controllers
-                .iter()
-                .map(|c| a.runs_dir.join(format!("{c}.csv"))),
-        )
-        .collect();
+    let set = read_runs(&a.runs_dir, a.format.format, &a.mat.options())?;
+    let mut inputs = vec![a.runs_dir.join("manifest.json")];
+    for c in &set.manifest.controllers {
+        inputs.push(run_file(&a.runs_dir, c, a.format.format)?);
+    }
     let refs: Vec<&std::path::Path> = inputs.iter().map(PathBuf::as_path).collect();
     avc_ident::fsio::ensure_not_input(&a.out, &refs)?;
     let settings = AnalyzeSettings {

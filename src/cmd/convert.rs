@@ -1,7 +1,8 @@
 //! `avc convert`: FRFs and time records between CSV, UFF58 (ASCII or binary) and from MAT.
 
+use super::input::{FormatArg, MatArgs};
 use super::CmdResult;
-use avc_ident::import::{read_data, write_data, Data, Format, RecordOptions};
+use avc_ident::import::{read_data, write_data, Data, Format};
 use avc_ident::uff::Encoding;
 use std::path::PathBuf;
 
@@ -16,33 +17,20 @@ pub struct Args {
     input: PathBuf,
     /// Output file (.csv, .uff, .unv).
     output: PathBuf,
-    /// Input format: auto, csv, uff, mat.
-    #[arg(long, default_value = "auto")]
-    format: Format,
+    #[command(flatten)]
+    format: FormatArg,
     /// Output format: auto, csv, uff.
     #[arg(long, default_value = "auto")]
     to: Format,
     /// Write UFF as binary 58b (little-endian doubles) instead of ASCII.
     #[arg(long)]
     binary: bool,
-    /// MAT: the variable to read.
-    #[arg(long)]
-    variable: Option<String>,
-    /// MAT numeric matrix: 1-based column holding the time in seconds.
-    #[arg(long)]
-    time_column: Option<usize>,
-    /// MAT numeric matrix without a time column: the sample rate in Hz.
-    #[arg(long)]
-    fs: Option<f64>,
+    #[command(flatten)]
+    mat: MatArgs,
 }
 
 pub fn run(a: Args) -> CmdResult {
-    let opts = RecordOptions {
-        variable: a.variable,
-        time_column: a.time_column,
-        fs_hz: a.fs,
-    };
-    let data = read_data(&a.input, a.format, &opts)?;
+    let data = read_data(&a.input, a.format.format, &a.mat.options())?;
     let encoding = if a.binary {
         Encoding::Binary
     } else {

@@ -1,11 +1,12 @@
 //! `avc frf`: time records -> FRF (Welch H1/H2 with coherence).
 
+use super::input::{FormatArg, MatArgs};
 use super::CmdResult;
 use avc_ident::frf::write_frf;
-use avc_ident::record::{read_record, TimeRecord};
+use avc_ident::import::read_record;
 use avc_ident::spectral::{estimate_frf, Detrend, Estimator, Overlap, WelchConfig};
 use avc_ident::window::{enbw_bins, Window};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Estimate FRFs and coherence from a time record (Welch averaging, scipy `csd` conventions).
 ///
@@ -13,9 +14,15 @@ use std::path::{Path, PathBuf};
 /// --overlap 0.6667 --window hann --estimator h1 --fmin 0 --fmax 800 -o frf.csv`
 #[derive(clap::Args)]
 pub struct Args {
-    /// Time-record CSV (`time_s` or `k` + `# fs_hz=` first column, one column per channel).
+    /// Time record: CSV (`time_s` or `k` + `# fs_hz=` first column, one column per channel),
+    /// UFF58 time responses (function type 1, one dataset per channel) or MAT (dSPACE struct or
+    /// numeric matrix).
     #[arg(short, long)]
     input: PathBuf,
+    #[command(flatten)]
+    format: FormatArg,
+    #[command(flatten)]
+    mat: MatArgs,
     /// Excitation channels (comma-separated), the FRF inputs.
     #[arg(long, value_delimiter = ',', required = true)]
     excitation: Vec<String>,
@@ -52,18 +59,13 @@ pub struct Args {
     out: PathBuf,
 }
 
-/// The one place a time record is read; other formats plug in here.
-fn read_input(path: &Path) -> Result<TimeRecord, Box<dyn std::error::Error>> {
-    Ok(read_record(path)?)
-}
-
 fn strs(v: &[String]) -> Vec<&str> {
     v.iter().map(String::as_str).collect()
 }
 
 pub fn run(a: Args) -> CmdResult {
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.input])?;
-    let rec = read_input(&a.input)?;
+    let rec = read_record(&a.input, a.format.format, &a.mat.options())?;
     let overlap = match a.noverlap {
         Some(n) => Overlap::Samples(n),
         None => Overlap::Fraction(a.overlap.unwrap_or(0.5)),

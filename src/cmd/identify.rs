@@ -1,7 +1,9 @@
 //! `avc identify`: a state-space model from an FRF by frequency-domain subspace identification.
 
+use super::input::FormatArg;
 use super::CmdResult;
-use avc_ident::frf::{read_frf, Frf};
+use avc_ident::frf::Frf;
+use avc_ident::import::read_frf;
 use avc_ident::lti::StateSpace;
 use avc_ident::modal::modal_form;
 use avc_ident::model_io::write_model;
@@ -22,9 +24,11 @@ use std::path::PathBuf;
 /// --d-zero -o plant.json`
 #[derive(clap::Args)]
 pub struct Args {
-    /// FRF CSV (ARCHITECTURE.md "FRF CSV").
+    /// FRF: CSV (ARCHITECTURE.md "FRF CSV") or UFF58 (function type 4, coherence type 6).
     #[arg(long)]
     frf: PathBuf,
+    #[command(flatten)]
+    format: FormatArg,
     /// Model order, or `auto` (largest singular-value gap below rel. 0.1 of sigma_1).
     #[arg(long, value_parser = parse_order)]
     order: Order,
@@ -237,7 +241,7 @@ fn print_summary(id: &Identified, model: &StateSpace, frf: &Frf) -> CmdResult {
 
 pub fn run(a: Args) -> CmdResult {
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.frf])?;
-    let frf = selected(&a, read_frf(&a.frf)?)?;
+    let frf = selected(&a, read_frf(&a.frf, a.format.format)?)?;
     for w in frf.coherence_warnings() {
         println!("warning: {}: {w}", a.frf.display());
     }

@@ -1,0 +1,37 @@
+//! The input-file arguments shared by the commands that read measurements (`avc frf`,
+//! `identify`, `analyze`, `convert`): the format, and how to read a MAT numeric matrix.
+
+use avc_ident::import::{Format, RecordOptions};
+
+/// `--format`: the input format, by extension unless given.
+#[derive(clap::Args, Clone, Copy, Debug)]
+pub struct FormatArg {
+    /// Input format: auto (by extension: .csv, .uff/.unv, .mat), csv, uff or mat.
+    #[arg(long, default_value = "auto")]
+    pub format: Format,
+}
+
+/// How a time record is made of a MAT file (ignored for CSV and UFF).
+#[derive(clap::Args, Clone, Debug)]
+pub struct MatArgs {
+    /// MAT: the variable to read (default: the only dSPACE struct or 2-D numeric matrix).
+    #[arg(long)]
+    pub variable: Option<String>,
+    /// MAT numeric matrix: 1-based column holding the time in seconds.
+    #[arg(long)]
+    pub time_column: Option<usize>,
+    /// MAT numeric matrix without a time column: the sample rate in Hz.
+    #[arg(long)]
+    pub fs: Option<f64>,
+}
+
+impl MatArgs {
+    /// The reader's options.
+    pub fn options(&self) -> RecordOptions {
+        RecordOptions {
+            variable: self.variable.clone(),
+            time_column: self.time_column,
+            fs_hz: self.fs,
+        }
+    }
+}
