@@ -9,7 +9,8 @@
 //! weight. The LQ factorisation `[𝒲; 𝒢] = [[L11, 0], [L21, L22]] Q^T` removes the input part; the
 //! left singular vectors of `L22` belonging to the n largest singular values span the range of
 //! `O_q` (MAL96 eqs. (30)–(33)). The LQ is computed as the QR factorisation of the transpose,
-//! `L = R^T`, so only `R` is formed (Householder, faer), never `Q`.
+//! `L = R^T`, so only `R` is formed (Householder, faer), never `Q`; the zeros of the input part
+//! are skipped ([`signal_subspace`]).
 
 use super::{FrfData, SubspaceError};
 use faer::Mat;
@@ -25,56 +26,79 @@ pub struct Subspace {
     pub floor: f64,
 }
 
-/// The real-form transpose `[𝒲; 𝒢]^T` (`2 N m` rows), line k's rows scaled by its weight.
-/// Block row i of both parts holds `z^i`. Without `keep_d` the last block row of `𝒲` is
-/// dropped (D = 0 known, so `Γ_q`'s last block column vanishes).
-pub fn stacked_transpose(z: &[Complex64], data: &FrfData, q: usize, keep_d: bool) -> Mat<f64> {
-    let (m, p) = (data.ninputs(), data.noutputs());
-    let qw = if keep_d { q } else { q - 1 };
-    let ncols = qw * m + q * p;
-    let mut t = Mat::<f64>::zeros(2 * z.len() * m, ncols);
-    let mut zp = vec![Complex64::new(0.0, 0.0); q];
-    for (k, (&zk, gk)) in z.iter().zip(data.g).enumerate() {
-        let w = data.weight(k);
-        let mut acc = Complex64::new(w, 0.0);
-        for zi in zp.iter_mut() {
-            *zi = acc;
+/// `w_k z_k^i` for `i < q`, row-major by i (`q x N`).
+fn weighted_powers(z: &[Complex64], data: &FrfData, q: usize) -> Vec<Complex64> {
+    let nl = z.len();
+    let mut zp = vec![Complex64::new(0.0, 0.0); q * nl];
+    for (k, &zk) in z.iter().enumerate() {
+        let mut acc = Complex64::new(data.weight(k), 0.0);
+        for i in 0..q {
+            zp[i * nl + k] = acc;
             acc *= zk;
         }
-        for j in 0..m {
-            let row = 2 * (k * m + j);
-            for (i, zi) in zp.iter().enumerate().take(qw) {
-                t[(row, i * m + j)] = zi.re;
-                t[(row + 1, i * m + j)] = zi.im;
-            }
-            for (i, zi) in zp.iter().enumerate() {
-                for r in 0..p {
-                    let v = zi * gk[(r, j)];
-                    let col = qw * m + i * p + r;
-                    t[(row, col)] = v.re;
-                    t[(row + 1, col)] = v.im;
-                }
-            }
-        }
     }
-    t
+    zp
 }
 
 /// The signal subspace from the `L22` block: `L22 = R22^T`, so its left singular vectors are the
 /// right singular vectors of `R22`.
+///
+/// The real-form transpose `T = [Re; Im] [𝒲; 𝒢]^T` has a row pair per line and input; grouped
+/// by input j (a row permutation, which leaves R unchanged) it is `[I_m ⊗ V | T_G]`: every input
+/// shares the same Vandermonde block `V` (`2N x q_w`, rows `w_k [Re; Im] z_k^i`, `i < q_w`), and
+/// `T_G^(j)` holds `w_k z_k^i G_k[r, j]`. Without `keep_d` the last block row of `𝒲` is dropped
+/// (`q_w = q - 1`: D = 0 makes `Γ_q`'s last block column vanish). So one Householder QR
+/// `V = Q_V R_V` serves all inputs: `Q_V^T T_G^(j)` has its first `q_w` rows in `R12` and the rest
+/// in the part orthogonal to the inputs, and `R22` is the R factor of those rests stacked over j
+/// (`(2N - q_w) m x q p`). This is the QR of T with its zeros skipped: about
+/// `4 N q_w^2 + 8 N q_w q p m + 4 N m (q p)^2` flops instead of `4 N m (q_w m + q p)^2`.
 pub fn signal_subspace(
     z: &[Complex64],
     data: &FrfData,
     q: usize,
     keep_d: bool,
 ) -> Result<Subspace, SubspaceError> {
-    let t = stacked_transpose(z, data, q, keep_d);
-    let p = data.noutputs();
-    let k0 = t.ncols() - q * p;
-    let floor = super::order::round_off_floor(t.nrows(), t.ncols());
-    let qr = t.qr();
-    let r = qr.thin_R();
-    let r22 = r.get(k0.., k0..).to_owned();
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::householder;
+    let (m, p) = (data.ninputs(), data.noutputs());
+    let nl = z.len();
+    let qw = if keep_d { q } else { q - 1 };
+    let qp = q * p;
+    let floor = super::order::round_off_floor(2 * nl * m, qw * m + qp);
+    let zp = weighted_powers(z, data, q);
+    let part = |row: usize, v: Complex64| if row % 2 == 0 { v.re } else { v.im };
+    let v = Mat::from_fn(2 * nl, qw, |row, i| part(row, zp[i * nl + row / 2]));
+    // T_G^(1) | ... | T_G^(m); column (j, i, r) at j q p + i p + r.
+    let mut tg = Mat::from_fn(2 * nl, m * qp, |row, col| {
+        let (j, ir) = (col / qp, col % qp);
+        let (i, r) = (ir / p, ir % p);
+        let k = row / 2;
+        part(row, zp[i * nl + k] * data.g[k][(r, j)])
+    });
+    let qr_v = v.qr();
+    let (basis, coeff) = (qr_v.Q_basis(), qr_v.Q_coeff());
+    let par = faer::Par::Seq;
+    householder::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
+        basis,
+        coeff,
+        faer::Conj::No,
+        tg.as_mut(),
+        par,
+        MemStack::new(&mut MemBuffer::new(
+            householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<
+                f64,
+            >(basis.nrows(), coeff.nrows(), m * qp),
+        )),
+    );
+    let skip = basis.ncols();
+    let rest = 2 * nl - skip;
+    // At least q p rows, so that R22 is square (zero rows change nothing).
+    let mut y = Mat::<f64>::zeros((rest * m).max(qp), qp);
+    for j in 0..m {
+        y.get_mut(j * rest..(j + 1) * rest, ..)
+            .copy_from(tg.get(skip.., j * qp..(j + 1) * qp));
+    }
+    let r22 = y.qr().thin_R().to_owned();
     let svd = r22
         .svd()
         .map_err(|_| SubspaceError::Numerical("SVD of L22 did not converge".into()))?;
