@@ -40,6 +40,31 @@ fn weighted_powers(z: &[Complex64], data: &FrfData, q: usize) -> Vec<Complex64> 
     zp
 }
 
+/// The R factor (`ncols x ncols`) of a tall matrix by Householder QR in place (faer), without
+/// the copy [`Mat::qr`] makes.
+fn r_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::qr::no_pivoting::factor;
+    let (rows, cols) = a.shape();
+    let bs = factor::recommended_block_size::<f64>(rows, cols);
+    let mut coeff = Mat::<f64>::zeros(bs, cols);
+    let par = faer::get_global_parallelism();
+    factor::qr_in_place(
+        a.as_mut(),
+        coeff.as_mut(),
+        par,
+        MemStack::new(&mut MemBuffer::new(factor::qr_in_place_scratch::<f64>(
+            rows,
+            cols,
+            bs,
+            par,
+            Default::default(),
+        ))),
+        Default::default(),
+    );
+    Mat::from_fn(cols, cols, |i, j| if i <= j { a[(i, j)] } else { 0.0 })
+}
+
 /// The signal subspace from the `L22` block: `L22 = R22^T`, so its left singular vectors are the
 /// right singular vectors of `R22`.
 ///
@@ -92,13 +117,17 @@ pub fn signal_subspace(
     );
     let skip = basis.ncols();
     let rest = 2 * nl - skip;
-    // At least q p rows, so that R22 is square (zero rows change nothing).
-    let mut y = Mat::<f64>::zeros((rest * m).max(qp), qp);
-    for j in 0..m {
-        y.get_mut(j * rest..(j + 1) * rest, ..)
-            .copy_from(tg.get(skip.., j * qp..(j + 1) * qp));
-    }
-    let r22 = y.qr().thin_R().to_owned();
+    let r22 = if m == 1 && rest >= qp {
+        r_in_place(tg.get_mut(skip.., ..))
+    } else {
+        // At least q p rows, so that R22 is square (zero rows change nothing).
+        let mut y = Mat::<f64>::zeros((rest * m).max(qp), qp);
+        for j in 0..m {
+            y.get_mut(j * rest..(j + 1) * rest, ..)
+                .copy_from(tg.get(skip.., j * qp..(j + 1) * qp));
+        }
+        r_in_place(y.as_mut())
+    };
     let svd = r22
         .svd()
         .map_err(|_| SubspaceError::Numerical("SVD of L22 did not converge".into()))?;
