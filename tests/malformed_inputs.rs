@@ -510,10 +510,83 @@ fn outputs_never_replace_inputs_or_earlier_results() {
 
 // ---------------------------------------------------------------- frf, identify, analyze inputs
 
+/// One refusal: `files` (the first is `{in}`), extra arguments, the file the message names and
+/// a text it contains.
+struct Case<'a> {
+    name: &'a str,
+    files: Vec<(&'a str, Vec<u8>)>,
+    extra: &'a [&'a str],
+    named: &'a str,
+    expect: &'a str,
+}
+
+impl<'a> Case<'a> {
+    fn new(
+        name: &'a str,
+        file: &'a str,
+        input: &[u8],
+        extra: &'a [&'a str],
+        expect: &'a str,
+    ) -> Self {
+        Case {
+            name,
+            files: vec![(file, input.to_vec())],
+            extra,
+            named: file,
+            expect,
+        }
+    }
+
+    /// Run `avc <head> <extra> <tail>` and check the refusal, `earlier` in `out_file` unchanged.
+    fn check(&self, head: &[&str], tail: &[&str], out_file: &str, earlier: &[u8]) {
+        let files: Vec<(&str, &[u8])> =
+            self.files.iter().map(|(f, b)| (*f, b.as_slice())).collect();
+        let args = [head, self.extra, tail].concat();
+        let e = refuse_files(
+            self.name,
+            &files,
+            self.named,
+            &args,
+            out_file,
+            Some(earlier),
+        );
+        assert!(e.contains(self.expect), "{}: {e}", self.name);
+    }
+}
+
 #[test]
 fn frf_refuses_bad_time_records_in_any_format() {
-    let args = |extra: &'static [&'static str]| {
-        [
+    let good = mat_matrix();
+    let cut = &good[..good.len() - 5];
+    let uff = good_uff().into_bytes();
+    let cases = [
+        Case::new("frf_uff_holds_an_frf", "r.uff", &uff, &[], "time"),
+        Case::new(
+            "frf_uff_cut",
+            "r.uff",
+            b"    -1\n    58\nFRF\n",
+            &[],
+            "record",
+        ),
+        Case::new("frf_mat_cut", "r.mat", cut, &[], "truncated"),
+        Case::new("frf_mat_no_rate", "r.mat", &good, &[], "--fs"),
+        Case::new(
+            "frf_mat_unknown_variable",
+            "r.mat",
+            &good,
+            &["--variable", "q", "--fs", "100"],
+            "`q`",
+        ),
+        Case::new(
+            "frf_csv_read_as_mat",
+            "r.csv",
+            b"time_s,u,y\n0,1,2\n1,2,3\n",
+            &["--format", "mat"],
+            "header",
+        ),
+    ];
+    for c in &cases {
+        c.check(
             &[
                 "frf",
                 "--input",
@@ -522,56 +595,11 @@ fn frf_refuses_bad_time_records_in_any_format() {
                 "u",
                 "--response",
                 "y",
-            ][..],
-            extra,
+            ],
             &["-o", "{out}"],
-        ]
-        .concat()
-    };
-    let earlier: &[u8] = b"freq_hz,y/u.re,y/u.im\n1,1,1\n";
-    let good = mat_matrix();
-    let cases: [(&str, &str, &[u8], &[&str], &str); 6] = [
-        (
-            "frf_uff_holds_an_frf",
-            "r.uff",
-            good_uff().into_bytes().leak(),
-            &[],
-            "time",
-        ),
-        (
-            "frf_uff_cut",
-            "r.uff",
-            b"    -1\n    58\nFRF\n",
-            &[],
-            "record",
-        ),
-        (
-            "frf_mat_cut",
-            "r.mat",
-            good[..good.len() - 5].to_vec().leak(),
-            &[],
-            "truncated",
-        ),
-        ("frf_mat_no_rate", "r.mat", good.clone().leak(), &[], "--fs"),
-        (
-            "frf_mat_unknown_variable",
-            "r.mat",
-            good.clone().leak(),
-            &["--variable", "q", "--fs", "100"],
-            "`q`",
-        ),
-        (
-            "frf_csv_read_as_mat",
-            "r.csv",
-            b"time_s,u,y\n0,1,2\n1,2,3\n",
-            &["--format", "mat"],
-            "header",
-        ),
-    ];
-    for (name, file, input, extra, expect) in cases {
-        let extra: &'static [&'static str] = extra.to_vec().leak();
-        let e = refuse(name, file, input, &args(extra), "frf.csv", Some(earlier));
-        assert!(e.contains(expect), "{name}: {e}");
+            "frf.csv",
+            b"freq_hz,y/u.re,y/u.im\n1,1,1\n",
+        );
     }
 }
 
@@ -618,55 +646,52 @@ fn identify_refuses_bad_frf_files_in_any_format() {
 
 #[test]
 fn analyze_refuses_ambiguous_or_bad_run_files() {
-    let manifest: &[u8] = br#"{"scenario":"lab","controllers":["open"],"disturbance":"u","output":"y","actuators":[],"u_max":200.0}"#;
+    let manifest = br#"{"scenario":"lab","controllers":["open"],"disturbance":"u","output":"y","actuators":[],"u_max":200.0}"#;
     let run_csv: &[u8] = b"time_s,u,y\n0,1,2\n0.001,2,3\n0.002,1,1\n";
-    let earlier: &[u8] = b"{\"earlier\": true}\n";
     let good = mat_matrix();
-    // (case, files besides the manifest, extra arguments, the file named, expected text)
-    let cases: [(&str, Vec<(&str, &[u8])>, &[&str], &str, &str); 5] = [
-        (
-            "analyze_two_run_files",
-            vec![
-                ("open.csv", run_csv),
-                ("open.uff", good_uff().into_bytes().leak()),
-            ],
-            &[],
-            "open.uff",
-            "more than one run file",
-        ),
-        (
-            "analyze_no_run_file",
-            vec![("open.csv", run_csv)],
-            &["--format", "mat"],
-            "open.mat",
-            "no run file",
-        ),
-        (
+    let uff = good_uff().into_bytes();
+    let mut two = Case::new(
+        "analyze_two_run_files",
+        "open.uff",
+        &uff,
+        &[],
+        "more than one run file",
+    );
+    two.files.push(("open.csv", run_csv.to_vec()));
+    let mut none = Case::new(
+        "analyze_no_run_file",
+        "open.csv",
+        run_csv,
+        &["--format", "mat"],
+        "no run file",
+    );
+    none.named = "open.mat";
+    let cases = [
+        two,
+        none,
+        Case::new(
             "analyze_bad_uff_run",
-            vec![("open.uff", b"garbage\n".as_slice())],
-            &[],
             "open.uff",
+            b"garbage\n",
+            &[],
             "expected `-1`",
         ),
-        (
+        Case::new(
             "analyze_mat_run_cut",
-            vec![("open.mat", good[..good.len() - 5].to_vec().leak())],
-            &[],
             "open.mat",
+            &good[..good.len() - 5],
+            &[],
             "truncated",
         ),
-        (
-            "analyze_uff_run_is_an_frf",
-            vec![("open.unv", good_uff().into_bytes().leak())],
-            &[],
-            "open.unv",
-            "time",
-        ),
+        Case::new("analyze_uff_run_is_an_frf", "open.unv", &uff, &[], "time"),
     ];
-    for (name, mut files, extra, named, expect) in cases {
-        files.push(("manifest.json", manifest));
-        let args = [&["analyze", "{dir}"][..], extra, &["-o", "{out}"]].concat();
-        let e = refuse_files(name, &files, named, &args, "results.json", Some(earlier));
-        assert!(e.contains(expect), "{name}: {e}");
+    for mut c in cases {
+        c.files.push(("manifest.json", manifest.to_vec()));
+        c.check(
+            &["analyze", "{dir}"],
+            &["-o", "{out}"],
+            "results.json",
+            b"{\"earlier\": true}\n",
+        );
     }
 }
