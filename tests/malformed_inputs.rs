@@ -33,9 +33,24 @@ fn refuse(
     out_file: &str,
     existing_out: Option<&[u8]>,
 ) -> String {
+    refuse_files(name, &[(file, input)], file, args, out_file, existing_out)
+}
+
+/// [`refuse`] with several input files: `{in}` is the first, `{dir}` the case folder; the
+/// message must contain `named` (a file name).
+fn refuse_files(
+    name: &str,
+    files: &[(&str, &[u8])],
+    named: &str,
+    args: &[&str],
+    out_file: &str,
+    existing_out: Option<&[u8]>,
+) -> String {
     let dir = case_dir(name);
-    let inp = dir.join(file);
-    std::fs::write(&inp, input).unwrap();
+    for (file, input) in files {
+        std::fs::write(dir.join(file), input).unwrap();
+    }
+    let inp = dir.join(files[0].0);
     let out = dir.join(out_file);
     if let Some(b) = existing_out {
         std::fs::write(&out, b).unwrap();
@@ -46,6 +61,7 @@ fn refuse(
         .map(|a| {
             a.replace("{in}", inp.to_str().unwrap())
                 .replace("{out}", out.to_str().unwrap())
+                .replace("{dir}", dir.to_str().unwrap())
         })
         .collect();
     let o = Command::new(env!("CARGO_BIN_EXE_avc"))
@@ -66,14 +82,20 @@ fn refuse(
     );
     assert!(stderr.starts_with("avc: "), "{name}: {stderr}");
     assert!(
-        stderr.contains(file),
-        "{name}: the message names the file: {stderr}"
+        stderr.contains(named),
+        "{name}: the message names {named}: {stderr}"
     );
     assert_eq!(listing(&dir), before, "{name}: files created or removed");
     if let Some(b) = existing_out {
         assert_eq!(std::fs::read(&out).unwrap(), b, "{name}: output changed");
     }
-    assert_eq!(std::fs::read(&inp).unwrap(), input, "{name}: input changed");
+    for (file, input) in files {
+        assert_eq!(
+            std::fs::read(dir.join(file)).unwrap(),
+            *input,
+            "{name}: input {file} changed"
+        );
+    }
     std::fs::remove_dir_all(&dir).unwrap();
     stderr
 }
@@ -484,4 +506,192 @@ fn outputs_never_replace_inputs_or_earlier_results() {
         None,
     );
     assert!(e.contains("extension"), "{e}");
+}
+
+// ---------------------------------------------------------------- frf, identify, analyze inputs
+
+/// One refusal: `files` (the first is `{in}`), extra arguments, the file the message names and
+/// a text it contains.
+struct Case<'a> {
+    name: &'a str,
+    files: Vec<(&'a str, Vec<u8>)>,
+    extra: &'a [&'a str],
+    named: &'a str,
+    expect: &'a str,
+}
+
+impl<'a> Case<'a> {
+    fn new(
+        name: &'a str,
+        file: &'a str,
+        input: &[u8],
+        extra: &'a [&'a str],
+        expect: &'a str,
+    ) -> Self {
+        Case {
+            name,
+            files: vec![(file, input.to_vec())],
+            extra,
+            named: file,
+            expect,
+        }
+    }
+
+    /// Run `avc <head> <extra> <tail>` and check the refusal, `earlier` in `out_file` unchanged.
+    fn check(&self, head: &[&str], tail: &[&str], out_file: &str, earlier: &[u8]) {
+        let files: Vec<(&str, &[u8])> =
+            self.files.iter().map(|(f, b)| (*f, b.as_slice())).collect();
+        let args = [head, self.extra, tail].concat();
+        let e = refuse_files(
+            self.name,
+            &files,
+            self.named,
+            &args,
+            out_file,
+            Some(earlier),
+        );
+        assert!(e.contains(self.expect), "{}: {e}", self.name);
+    }
+}
+
+#[test]
+fn frf_refuses_bad_time_records_in_any_format() {
+    let good = mat_matrix();
+    let cut = &good[..good.len() - 5];
+    let uff = good_uff().into_bytes();
+    let cases = [
+        Case::new("frf_uff_holds_an_frf", "r.uff", &uff, &[], "time"),
+        Case::new(
+            "frf_uff_cut",
+            "r.uff",
+            b"    -1\n    58\nFRF\n",
+            &[],
+            "record",
+        ),
+        Case::new("frf_mat_cut", "r.mat", cut, &[], "truncated"),
+        Case::new("frf_mat_no_rate", "r.mat", &good, &[], "--fs"),
+        Case::new(
+            "frf_mat_unknown_variable",
+            "r.mat",
+            &good,
+            &["--variable", "q", "--fs", "100"],
+            "`q`",
+        ),
+        Case::new(
+            "frf_csv_read_as_mat",
+            "r.csv",
+            b"time_s,u,y\n0,1,2\n1,2,3\n",
+            &["--format", "mat"],
+            "header",
+        ),
+    ];
+    for c in &cases {
+        c.check(
+            &[
+                "frf",
+                "--input",
+                "{in}",
+                "--excitation",
+                "u",
+                "--response",
+                "y",
+            ],
+            &["-o", "{out}"],
+            "frf.csv",
+            b"freq_hz,y/u.re,y/u.im\n1,1,1\n",
+        );
+    }
+}
+
+#[test]
+fn identify_refuses_bad_frf_files_in_any_format() {
+    let earlier: &[u8] = b"{\"earlier\": true}\n";
+    let time = uff58(1, R7, DATA);
+    let coh_only = uff58(6, R7, DATA);
+    let good = good_uff();
+    let cases: [(&str, &str, &[u8], &str); 5] = [
+        ("identify_uff_time_only", "h.uff", time.as_bytes(), "FRF"),
+        (
+            "identify_uff_coherence_only",
+            "h.uff",
+            coh_only.as_bytes(),
+            "FRF",
+        ),
+        (
+            "identify_uff_no_close",
+            "h.uff",
+            &good.as_bytes()[..good.len() - 7],
+            "no closing",
+        ),
+        ("identify_mat", "h.mat", b"MATLAB 5.0", "CSV or UFF"),
+        (
+            "identify_unknown_extension",
+            "h.frf",
+            good.as_bytes(),
+            "extension",
+        ),
+    ];
+    for (name, file, input, expect) in cases {
+        let e = refuse(
+            name,
+            file,
+            input,
+            &["identify", "--frf", "{in}", "--order", "2", "-o", "{out}"],
+            "model.json",
+            Some(earlier),
+        );
+        assert!(e.contains(expect), "{name}: {e}");
+    }
+}
+
+#[test]
+fn analyze_refuses_ambiguous_or_bad_run_files() {
+    let manifest = br#"{"scenario":"lab","controllers":["open"],"disturbance":"u","output":"y","actuators":[],"u_max":200.0}"#;
+    let run_csv: &[u8] = b"time_s,u,y\n0,1,2\n0.001,2,3\n0.002,1,1\n";
+    let good = mat_matrix();
+    let uff = good_uff().into_bytes();
+    let mut two = Case::new(
+        "analyze_two_run_files",
+        "open.uff",
+        &uff,
+        &[],
+        "more than one run file",
+    );
+    two.files.push(("open.csv", run_csv.to_vec()));
+    let mut none = Case::new(
+        "analyze_no_run_file",
+        "open.csv",
+        run_csv,
+        &["--format", "mat"],
+        "no run file",
+    );
+    none.named = "open.mat";
+    let cases = [
+        two,
+        none,
+        Case::new(
+            "analyze_bad_uff_run",
+            "open.uff",
+            b"garbage\n",
+            &[],
+            "expected `-1`",
+        ),
+        Case::new(
+            "analyze_mat_run_cut",
+            "open.mat",
+            &good[..good.len() - 5],
+            &[],
+            "truncated",
+        ),
+        Case::new("analyze_uff_run_is_an_frf", "open.unv", &uff, &[], "time"),
+    ];
+    for mut c in cases {
+        c.files.push(("manifest.json", manifest.to_vec()));
+        c.check(
+            &["analyze", "{dir}"],
+            &["-o", "{out}"],
+            "results.json",
+            b"{\"earlier\": true}\n",
+        );
+    }
 }
