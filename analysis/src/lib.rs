@@ -5,9 +5,11 @@
 //! - [`sim`]: the closed-loop simulator (plant, controller, noise, actuator limit);
 //! - [`runs`]: the runs directory (manifest + one time record per controller);
 //! - [`evaluate`]: attenuation per mode, RMS ratios, saturation, observer error;
+//! - [`experiments`]: the paper's scenarios and baselines on the virtual rig -> runs;
 //! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font).
 
 pub mod evaluate;
+pub mod experiments;
 pub mod figures;
 pub mod rig;
 pub mod runs;
