@@ -13,6 +13,7 @@ use crate::riccati::RiccatiError;
 use crate::rls::{FeedForward, RlsError};
 use avc_ident::discretize::{c2d, Method};
 use avc_ident::lti::{Domain, LtiError, StateSpace};
+use avc_ident::model_io::model_to_json;
 use faer::Mat;
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
@@ -212,6 +213,17 @@ pub struct RepetitiveDesign {
     /// Spectral radius of the complete linear loop (plant + steady Kalman + `Gamma^-1` filter),
     /// see [`full_loop_radius`].
     pub full_loop_radius: f64,
+    /// The models the design was made from, as given (stored in the design JSON so that
+    /// [`crate::design_file::read_design`] can rebuild it).
+    pub sources: DesignSources,
+}
+
+/// The inputs of a design: the plant (actuators and disturbance inputs) and the disturbance
+/// generator, exactly as passed to [`RepetitiveDesign::new`].
+#[derive(Clone, Debug)]
+pub struct DesignSources {
+    pub plant: StateSpace,
+    pub disturbance: StateSpace,
 }
 
 impl RepetitiveDesign {
@@ -270,6 +282,10 @@ impl RepetitiveDesign {
             observer_eigenvalues,
             drc_gain,
             full_loop_radius,
+            sources: DesignSources {
+                plant: plant.clone(),
+                disturbance: disturbance.clone(),
+            },
         })
     }
 }
@@ -345,6 +361,11 @@ pub fn full_loop_matrix(
     t
 }
 
+/// A model as a JSON value in the model file format (`ident::model_io`).
+fn model_value(sys: &StateSpace) -> serde_json::Value {
+    serde_json::from_str(&model_to_json(sys, None)).expect("model JSON parses")
+}
+
 /// `[re, im]` pairs.
 fn pairs(z: &[Complex64]) -> Vec<[f64; 2]> {
     z.iter().map(|z| [z.re, z.im]).collect()
@@ -376,6 +397,13 @@ struct DesignJson<'a> {
     constraints: ConstraintJson,
     drc: DrcJson,
     full_loop_spectral_radius: f64,
+    sources: SourcesJson,
+}
+/// The models the design was made from, in the model JSON format.
+#[derive(Serialize)]
+struct SourcesJson {
+    plant: serde_json::Value,
+    disturbance: serde_json::Value,
 }
 #[derive(Serialize)]
 struct PlantJson {
@@ -525,6 +553,10 @@ impl RepetitiveDesign {
                 feed_forward_gain: rows(&self.drc_gain),
             },
             full_loop_spectral_radius: self.full_loop_radius,
+            sources: SourcesJson {
+                plant: model_value(&self.sources.plant),
+                disturbance: model_value(&self.sources.disturbance),
+            },
         };
         let mut s = serde_json::to_string_pretty(&j).expect("design JSON serialises");
         s.push('\n');

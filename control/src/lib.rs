@@ -8,6 +8,7 @@
 //! - [`laguerre`]: Wang's discrete Laguerre networks (eq. 13-15);
 //! - [`mpc`]: the repetitive Laguerre MPC: offline design, input constraints, online controller;
 //! - [`design`]: the complete design of `avc design` and its JSON;
+//! - [`design_file`]: reading a design JSON back (rebuilt from its stored models, checked);
 //! - [`lqg`], [`pid`]: the baseline controllers of issue 7;
 //! - [`check`]: the shared [`check::MatrixError`] for malformed matrix arguments;
 //! - [`controller`]: the real-time [`controller::Controller`] trait.
@@ -17,6 +18,7 @@
 pub mod check;
 pub mod controller;
 pub mod design;
+pub mod design_file;
 pub mod internal_model;
 pub mod kalman;
 pub mod laguerre;

@@ -8,6 +8,7 @@ pub mod frf;
 pub mod identify;
 pub mod inspect;
 pub mod rig;
+pub mod simulate;
 
 /// Every subcommand returns this; `main` prints the error on one line and exits 2.
 pub type CmdResult = Result<(), Box<dyn std::error::Error>>;

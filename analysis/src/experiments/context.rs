@@ -30,6 +30,7 @@ use avc_control::pid::{Pid, PidSettings};
 use avc_ident::discretize::{c2d, Method};
 use avc_ident::lti::StateSpace;
 use faer::Mat;
+use std::cell::OnceCell;
 
 /// How the baselines are obtained.
 #[derive(Clone, Debug, Default)]
@@ -51,8 +52,9 @@ pub struct ExperimentContext {
     pub(crate) modes_hz: Vec<f64>,
     pub(crate) cancelling_force_n: f64,
     pub(crate) saturation_force_n: f64,
-    pub(crate) pid: PidTuning,
-    pub(crate) lqg: LqgTuning,
+    baselines: BaselineSettings,
+    pid: OnceCell<PidTuning>,
+    lqg: OnceCell<LqgTuning>,
 }
 
 /// Lines of the log grid on which [`command_scale`] compares gains.
@@ -231,7 +233,7 @@ impl ExperimentContext {
         let band: Vec<f64> = (0..=190).map(|k| f0 + (f1 - f0) * k as f64 / 190.0).collect();
         let saturation_force_n =
             SATURATION_OVERLOAD * cancelling_force(&plant, &setup.actuators, u_max, &band)?;
-        let mut ctx = ExperimentContext {
+        Ok(ExperimentContext {
             design: design.clone(),
             plant,
             setup,
@@ -239,18 +241,10 @@ impl ExperimentContext {
             modes_hz,
             cancelling_force_n,
             saturation_force_n,
-            pid: PidTuning::fixed(PidSettings::reference_default()),
-            lqg: LqgTuning::fixed(1.0),
-        };
-        ctx.pid = match &baselines.pid {
-            Some(s) => PidTuning::fixed(s.clone()),
-            None => tune_pid(&ctx)?,
-        };
-        ctx.lqg = match baselines.lqg_output_weight {
-            Some(q) => LqgTuning::fixed(q),
-            None => tune_lqg(&ctx)?,
-        };
-        Ok(ctx)
+            baselines: baselines.clone(),
+            pid: OnceCell::new(),
+            lqg: OnceCell::new(),
+        })
     }
 
     /// The design the MPC runs.
@@ -273,13 +267,27 @@ impl ExperimentContext {
     pub fn modes_hz(&self) -> &[f64] {
         &self.modes_hz
     }
-    /// The PID baseline and how it was tuned.
-    pub fn pid(&self) -> &PidTuning {
-        &self.pid
+    /// The PID baseline and how it was tuned (tuned on first use, then kept).
+    pub fn pid(&self) -> Result<&PidTuning, ExperimentError> {
+        if let Some(t) = self.pid.get() {
+            return Ok(t);
+        }
+        let t = match &self.baselines.pid {
+            Some(s) => PidTuning::fixed(s.clone()),
+            None => tune_pid(self)?,
+        };
+        Ok(self.pid.get_or_init(|| t))
     }
-    /// The LQG baseline and how it was tuned.
-    pub fn lqg(&self) -> &LqgTuning {
-        &self.lqg
+    /// The LQG baseline and how it was tuned (tuned on first use, then kept).
+    pub fn lqg(&self) -> Result<&LqgTuning, ExperimentError> {
+        if let Some(t) = self.lqg.get() {
+            return Ok(t);
+        }
+        let t = match self.baselines.lqg_output_weight {
+            Some(q) => LqgTuning::fixed(q),
+            None => tune_lqg(self)?,
+        };
+        Ok(self.lqg.get_or_init(|| t))
     }
     /// Sample rate of the experiments, Hz.
     pub fn fs_hz(&self) -> f64 {
@@ -328,8 +336,8 @@ impl ExperimentContext {
                 };
                 Box::new(RepetitiveMpc::new(d, opts)?)
             }
-            K::Pid => Box::new(Pid::new(self.pid.settings.clone())?),
-            K::Lqg => Box::new(self.lqg_controller(self.lqg.output_weight)?),
+            K::Pid => Box::new(Pid::new(self.pid()?.settings.clone())?),
+            K::Lqg => Box::new(self.lqg_controller(self.lqg()?.output_weight)?),
         };
         Ok(Box::new(Scaled {
             inner,
@@ -337,27 +345,38 @@ impl ExperimentContext {
         }))
     }
 
-    /// The LQG on the design model with output weight `q` (`Qy = q I`, `R = I`), process
-    /// noise through `H` with the saturation force's variance, measurement noise the LDV's
-    /// (floored at 1e-12 of the design's `Rf`), clipped at the limit in design units.
+    /// The LQG on the design model with output weight `q` (`Qy = q I`, `R = I`) and the design's
+    /// observer noise model on the plant states (`Qf = qf_b B B' + qf_i I` as noise through
+    /// `G = [B I]` with `Qn = blockdiag(qf_b I, qf_i I)`, `Rn = rf I`), so that its estimator is
+    /// as fast as the MPC's; clipped at the limit in design units.
     pub(crate) fn lqg_controller(&self, q: f64) -> Result<Lqg, ExperimentError> {
         let d = &self.design;
-        let (m, p) = (d.plant.sys.ninputs(), d.plant.sys.noutputs());
-        let rn = self
-            .setup
-            .sensor_noise_rms
-            .powi(2)
-            .max(1e-12 * d.config.observer.rf);
-        let r = d.plant.h.ncols();
+        let sys = &d.plant.sys;
+        let (n, m, p) = (sys.nstates(), sys.ninputs(), sys.noutputs());
+        let o = &d.config.observer;
+        let g = Mat::from_fn(n, m + n, |i, j| {
+            if j < m {
+                sys.b()[(i, j)]
+            } else if j - m == i {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        let qn = Mat::from_fn(m + n, m + n, |i, j| match (i == j, i < m) {
+            (true, true) => o.qf_b,
+            (true, false) => o.qf_i,
+            _ => 0.0,
+        });
         let settings = LqgSettings {
             output_weight: Mat::<f64>::identity(p, p) * faer::Scale(q),
             input_weight: Mat::<f64>::identity(m, m),
-            process_noise: Mat::<f64>::identity(r, r) * faer::Scale(self.saturation_force_n.powi(2)),
-            measurement_noise: Mat::<f64>::identity(p, p) * faer::Scale(rn),
+            process_noise: qn,
+            measurement_noise: Mat::<f64>::identity(p, p) * faer::Scale(o.rf),
             u_max: vec![self.setup.u_max / self.command_scale; m],
             form: Default::default(),
         };
-        Ok(Lqg::new(&d.plant.sys, &d.plant.h, &settings)?)
+        Ok(Lqg::new(sys, &g, &settings)?)
     }
 
     /// The closed loop on the truth model.

@@ -81,15 +81,28 @@ pub enum ExperimentError {
 /// Simulate `scenario` on the rig's truth model for each controller of `kinds` (in that order)
 /// and collect the runs with their manifest (disturbance `shaker`, the design's output and
 /// actuators, `u_max` in actuator volts, `modes_hz` the truth's modes below 800 Hz).
-/// `progress(done, total)` is called after each controller.
+/// `progress(done, total)` is called after each controller. The baselines are tuned on first
+/// use ([`ExperimentContext::pid`], [`ExperimentContext::lqg`]).
 pub fn run_scenario(
     ctx: &ExperimentContext,
     scenario: Scenario,
     kinds: &[ControllerKind],
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<RunSet, ExperimentError> {
+    run_scenario_for(ctx, scenario, None, kinds, progress)
+}
+
+/// [`run_scenario`] over `duration_s` seconds instead of the scenario's paper length (`None`):
+/// short runs for tests and previews.
+pub fn run_scenario_for(
+    ctx: &ExperimentContext,
+    scenario: Scenario,
+    duration_s: Option<f64>,
+    kinds: &[ControllerKind],
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<RunSet, ExperimentError> {
     let sim = ctx.closed_loop()?;
-    let w = ctx.disturbance(scenario, None)?;
+    let w = ctx.disturbance(scenario, duration_s)?;
     let mut runs = Vec::with_capacity(kinds.len());
     for (i, &kind) in kinds.iter().enumerate() {
         let mut controller = ctx.controller(kind)?;
@@ -102,25 +115,35 @@ pub fn run_scenario(
         progress(i + 1, kinds.len());
     }
     let setup = ctx.setup();
-    let pid: Vec<String> = ctx
-        .pid()
-        .settings
-        .channels
-        .iter()
-        .map(|c| format!("[{:.6e}, {:.6e}, {:.6e}]", c.kp, c.ki, c.kd))
-        .collect();
-    let description = format!(
+    let mut description = format!(
         "avc simulate: virtual rig truth model (ZOH, ts = {} s), scenario {} with shaker \
-         amplitude {:.6e} N, noise seed {}; commands x{} to actuator volts; PID [Kp, Ki, Kd] \
-         (design units) {}; LQG output weight {:.6e}",
+         amplitude {:.6e} N over {} samples, noise seed {}; commands x{} to actuator volts",
         ctx.design().config.ts,
         scenario.name(),
         ctx.amplitude(scenario),
+        w.len(),
         setup.seed,
         ctx.command_scale(),
-        pid.join(" "),
-        ctx.lqg().output_weight
     );
+    if kinds.contains(&ControllerKind::Pid) {
+        let gains: Vec<String> = ctx
+            .pid()?
+            .settings
+            .channels
+            .iter()
+            .map(|c| format!("[{:.6e}, {:.6e}, {:.6e}]", c.kp, c.ki, c.kd))
+            .collect();
+        description.push_str(&format!(
+            "; PID [Kp, Ki, Kd] (design units) {}",
+            gains.join(" ")
+        ));
+    }
+    if kinds.contains(&ControllerKind::Lqg) {
+        description.push_str(&format!(
+            "; LQG output weight {:.6e}",
+            ctx.lqg()?.output_weight
+        ));
+    }
     Ok(RunSet {
         manifest: Manifest {
             scenario: scenario.name().to_string(),

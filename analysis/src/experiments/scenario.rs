@@ -29,11 +29,11 @@ pub const PAPER_DF_HZ: f64 = 0.125;
 /// Averages of the paper's closed-loop FRF measurement.
 pub const PAPER_AVERAGES: usize = 20;
 /// Pulse amplitude as a fraction of the cancelling force at the first mode.
-pub const PULSE_FRACTION: f64 = 0.25;
+pub const PULSE_FRACTION: f64 = 0.1;
 /// Chirp amplitude as a fraction of the cancelling force at the first mode.
-pub const CHIRP_FRACTION: f64 = 0.25;
+pub const CHIRP_FRACTION: f64 = 0.03;
 /// Random-noise RMS as a fraction of the cancelling force at the first mode.
-pub const RANDOM_FRACTION: f64 = 0.1;
+pub const RANDOM_FRACTION: f64 = 0.05;
 /// Saturation chirp amplitude over the smallest cancelling force in its band.
 pub const SATURATION_OVERLOAD: f64 = 2.0;
 

@@ -12,11 +12,11 @@
 //! improvement; a sweep without one halves the steps; it stops after [`PID_HALVINGS`] halvings.
 //!
 //! **LQG** ([`tune_lqg`], paper Figs 15–16: "LQG tuned so that both spend the same time in
-//! saturation"). `control::lqg` on the design model with `Qy = q I`, `R = I`, clipped at the
-//! limit. The output weight `q` is found by bisection on `log10 q` so that the LQG's time in
+//! saturation"). `control::lqg` on the design model with `Qy = q I`, `R = I`, the design's
+//! observer noise model ([`ExperimentContext`]'s LQG), clipped at the limit. The output weight `q` is found by bisection on `log10 q` so that the LQG's time in
 //! saturation in the saturation scenario (on the truth model, as run) equals the repetitive
-//! MPC's (without DRC): the bracket `[10^0, 10^16]` is widened by 4 decades until it holds the
-//! target, then halved [`LQG_BISECTIONS`] times (or until the times agree to one sample).
+//! MPC's (without DRC): the bracket `[10^0, 10^12]` is widened by 4 decades until it holds the
+//! target (a weight whose Riccati equation fails counts as saturating all the time), then halved [`LQG_BISECTIONS`] times (or until the times agree to one sample).
 //! Time in saturation is the largest over the actuators ([`crate::evaluate::saturation`]).
 
 use super::context::ExperimentContext;
@@ -129,8 +129,14 @@ fn design_model(ctx: &ExperimentContext) -> Result<(StateSpace, Setup), Experime
     Ok((model, setup))
 }
 
+/// Eigenvalues this close to `z = 1` are left out of [`pid_loop_radius`].
+pub const INTEGRATOR_TOL: f64 = 1e-7;
+
 /// Spectral radius of the linear loop of the discrete plant `(A, B, C)` with the PID of
 /// `control::pid` on output 0 (every channel reads it), state `[x; ts sum e; e(k-1); D(k-1)]`.
+/// The eigenvalue at `z = 1` (within [`INTEGRATOR_TOL`]) is left out: on a velocity output the
+/// plant's zero at `z = 1` cancels the integrator, and a constant integral with the static
+/// deflection it causes is an equilibrium of the loop, not a growing mode.
 pub fn pid_loop_radius(plant: &StateSpace, pid: &PidSettings) -> Result<f64, ExperimentError> {
     let (a, b, c) = (plant.a(), plant.b(), plant.c());
     let n = plant.nstates();
@@ -170,7 +176,10 @@ pub fn pid_loop_radius(plant: &StateSpace, pid: &PidSettings) -> Result<f64, Exp
     t[(n + 2, n + 2)] = alpha;
     let eig = eigenvalues_by_modulus(&t)
         .map_err(|e| ExperimentError::Tuning(format!("PID loop eigenvalues: {e}")))?;
-    Ok(eig.first().map_or(0.0, |z| z.norm()))
+    Ok(eig
+        .iter()
+        .filter(|z| (*z - num_complex::Complex64::new(1.0, 0.0)).norm() > INTEGRATOR_TOL)
+        .fold(0.0, |r, z| r.max(z.norm())))
 }
 
 fn output_rms(run: &Run) -> f64 {
@@ -184,14 +193,27 @@ fn output_rms(run: &Run) -> f64 {
 
 /// Tune the PID on the pulse test (the module documentation states the procedure).
 pub fn tune_pid(ctx: &ExperimentContext) -> Result<PidTuning, ExperimentError> {
-    let (model, setup) = design_model(ctx)?;
-    let u_max = setup.u_max;
-    let sim = ClosedLoop::new(&model, setup)?;
+    let sim = ctx.closed_loop()?;
     let w = ctx.disturbance(Scenario::Pulse, Some(PID_TEST_S))?;
-    let sys = &ctx.design.plant.sys;
+    let setup = ctx.setup();
+    let u_max = setup.u_max / ctx.command_scale;
     let ts = ctx.design.config.ts;
-    let (m, p) = (sys.ninputs(), sys.noutputs());
-    let open = sim.run(&mut crate::sim::OpenLoop::new(m, p, ts), &[&w])?;
+    let (m, p) = (setup.actuators.len(), setup.measured.len());
+    // the loop the PID closes, in design units: truth actuators -> measured outputs
+    let act: Vec<&str> = setup.actuators.iter().map(String::as_str).collect();
+    let meas: Vec<&str> = setup.measured.iter().map(String::as_str).collect();
+    let seen = ctx.plant.select(&act, &meas)?;
+    let seen = StateSpace::new(
+        seen.domain(),
+        seen.a().clone(),
+        seen.b() * faer::Scale(ctx.command_scale),
+        seen.c().clone(),
+        seen.d() * faer::Scale(ctx.command_scale),
+        seen.inputs().to_vec(),
+        seen.outputs().to_vec(),
+    )?;
+    let mut open_loop = ctx.controller(ControllerKind::Open)?;
+    let open = sim.run(open_loop.as_mut(), &[&w])?;
     let open_rms = output_rms(&open);
     let peak = open
         .with_role(Role::Output)
@@ -199,15 +221,10 @@ pub fn tune_pid(ctx: &ExperimentContext) -> Result<PidTuning, ExperimentError> {
         .map_or(0.0, |c| c.data.iter().fold(0.0f64, |a, v| a.max(v.abs())));
     if !(open_rms > 0.0 && peak > 0.0) {
         return Err(ExperimentError::Tuning(
-            "the pulse test does not move the design model's output".to_string(),
+            "the pulse test does not move the output".to_string(),
         ));
     }
-    let w1 = sys
-        .modes()?
-        .first()
-        .map_or(2.0 * std::f64::consts::PI * 16.0, |md| {
-            2.0 * std::f64::consts::PI * md.freq_hz
-        });
+    let w1 = 2.0 * std::f64::consts::PI * ctx.modes_hz.first().copied().unwrap_or(16.0);
     let kp0 = u_max / peak;
     let scales = [kp0, kp0 * w1, kp0 / w1];
     let settings_of = |x: &[f64]| PidSettings {
@@ -228,12 +245,15 @@ pub fn tune_pid(ctx: &ExperimentContext) -> Result<PidTuning, ExperimentError> {
     let mut evaluations = 0usize;
     let mut cost = |x: &[f64]| -> Result<f64, ExperimentError> {
         let s = settings_of(x);
-        if pid_loop_radius(sys, &s)? >= 1.0 - PID_STABILITY_MARGIN {
+        if pid_loop_radius(&seen, &s)? >= 1.0 - PID_STABILITY_MARGIN {
             return Ok(f64::INFINITY);
         }
         evaluations += 1;
-        let mut pid = Pid::new(s)?;
-        let run = sim.run(&mut pid, &[&w])?;
+        let mut pid = super::context::Scaled {
+            inner: Box::new(Pid::new(s)?),
+            scale: ctx.command_scale,
+        };
+        let run = sim.run(&mut pid as &mut dyn Controller, &[&w])?;
         let c = output_rms(&run) / open_rms;
         Ok(if c.is_finite() { c } else { f64::INFINITY })
     };
@@ -288,13 +308,17 @@ pub fn tune_lqg(ctx: &ExperimentContext) -> Result<LqgTuning, ExperimentError> {
     let mut evaluations = 0usize;
     let mut time_at = |log_q: f64| -> Result<f64, ExperimentError> {
         evaluations += 1;
+        // a weight the Riccati solver cannot handle counts as too aggressive
+        let Ok(lqg) = ctx.lqg_controller(10f64.powf(log_q)) else {
+            return Ok(f64::INFINITY);
+        };
         let mut c = super::context::Scaled {
-            inner: Box::new(ctx.lqg_controller(10f64.powf(log_q))?),
+            inner: Box::new(lqg),
             scale: ctx.command_scale,
         };
         saturation_time(&sim.run(&mut c as &mut dyn Controller, &[&w])?, u_max)
     };
-    let (mut lo, mut hi) = (0.0f64, 16.0f64);
+    let (mut lo, mut hi) = (0.0f64, 12.0f64);
     let (mut t_lo, mut t_hi) = (time_at(lo)?, time_at(hi)?);
     for _ in 0..4 {
         if t_lo <= target {
@@ -344,4 +368,80 @@ pub fn tune_lqg(ctx: &ExperimentContext) -> Result<LqgTuning, ExperimentError> {
         saturation_s: Some(best_t),
         evaluations,
     })
+}
+
+#[cfg(test)]
+mod scratch {
+    use super::*;
+    use crate::rig::config::RigConfig;
+    use crate::experiments::BaselineSettings;
+
+    fn rms(x: &[f64]) -> f64 {
+        (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+    }
+
+    #[test]
+    #[ignore]
+    fn explore() {
+        let path = std::env::var("DESIGN").unwrap();
+        let d = avc_control::design_file::read_design(std::path::Path::new(&path)).unwrap();
+        let mut rig = RigConfig::default();
+        if let Ok(m) = std::env::var("MODES") { rig.modes.count = m.parse().unwrap(); }
+        if std::env::var("NONOISE").is_ok() {
+            rig.noise.enabled = false;
+        }
+        let ctx = ExperimentContext::new(&rig, &d, &BaselineSettings::default()).unwrap();
+        {
+            let setup = ctx.setup();
+            let act: Vec<&str> = setup.actuators.iter().map(String::as_str).collect();
+            let meas: Vec<&str> = setup.measured.iter().map(String::as_str).collect();
+            let seen = ctx.plant.select(&act, &meas).unwrap();
+            for ch in 0..2 { for (kp, ki, kd) in [(0.1,0.0,0.0),(-0.1,0.0,0.0),(0.0,10.0,0.0),(0.0,-10.0,0.0),(0.0,0.0,1e-3),(0.0,0.0,-1e-3)] {
+                let mut s = avc_control::pid::PidSettings::reference_default();
+                s.channels[1-ch].kp = 0.0; s.channels[1-ch].ki = 0.0; s.channels[1-ch].kd = 0.0;
+                s.channels[ch].kp = kp; s.channels[ch].ki = ki; s.channels[ch].kd = kd; s.channels[ch].derivative_filter = PID_DERIVATIVE_FILTER_S;
+                eprintln!("ch {ch} kp {kp} ki {ki} kd {kd}: radius {}", pid_loop_radius(&seen, &s).unwrap());
+            }}
+            eprintln!("tuned: {:?}", ctx.pid().unwrap());
+        }
+        let (model, setup) = design_model(&ctx).unwrap();
+        let w = ctx.disturbance(Scenario::Pulse, Some(5.5)).unwrap();
+        let mut setup = setup;
+        if std::env::var("NOLIMIT").is_ok() { setup.u_max = f64::INFINITY; }
+        let simd = ClosedLoop::new(&model, setup).unwrap();
+        {
+            use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions};
+            let opts = RuntimeOptions { drc: false, constrained: false, ..RuntimeOptions::from_design(&d) };
+            let mut mpc = RepetitiveMpc::new(&d, opts.clone()).unwrap();
+            let mut s2 = simd.setup().clone();
+            s2.u_max = f64::INFINITY;
+            let sim2 = ClosedLoop::new(&model, s2).unwrap();
+            let r = sim2.run(&mut mpc, &[&w]).unwrap();
+            let y = rms(r.with_role(Role::Output).next().unwrap().data.as_slice());
+            let u = r.with_role(Role::Applied).next().unwrap().data.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            eprintln!("unconstrained MPC on design model, no limit: y {y:.4e} max u {u:.4e}");
+            let mut st = ctx.setup().clone();
+            st.u_max = f64::INFINITY;
+            let simt = ClosedLoop::new(&ctx.plant, st).unwrap();
+            for sc in [Scenario::Pulse, Scenario::Chirp, Scenario::Random, Scenario::Saturation] {
+                let w = ctx.disturbance(sc, None).unwrap();
+                let mut c = super::super::context::Scaled { inner: Box::new(RepetitiveMpc::new(&d, opts.clone()).unwrap()), scale: ctx.command_scale };
+                let r = simt.run(&mut c, &[&w]).unwrap();
+                let u = r.with_role(Role::Applied).map(|c| c.data.iter().fold(0.0f64, |a, v| a.max(v.abs()))).fold(0.0, f64::max);
+                let y = rms(r.with_role(Role::Output).next().unwrap().data.as_slice());
+                eprintln!("{sc}: amplitude {:.4e}, unconstrained MPC on truth: peak u {u:.1} V, y {y:.3e}", ctx.amplitude(sc));
+            }
+        }
+        let simt = ctx.closed_loop().unwrap();
+        for kind in [ControllerKind::Open, ControllerKind::Mpc, ControllerKind::Pid, ControllerKind::Lqg] {
+            let mut c = ctx.controller(kind).unwrap();
+            // design model in design units: undo the scale
+            let mut inner = super::super::context::Scaled { inner: ctx.controller(kind).unwrap(), scale: 1.0 / ctx.command_scale };
+            let rd = simd.run(&mut inner, &[&w]).unwrap();
+            let rt = simt.run(c.as_mut(), &[&w]).unwrap();
+            let y = |r: &Run| rms(r.with_role(Role::Output).next().unwrap().data.as_slice());
+            let u = |r: &Run| r.with_role(Role::Applied).next().unwrap().data.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            eprintln!("{kind}: design model y {:.4e} u {:.4e} | truth y {:.4e} u {:.4e}", y(&rd), u(&rd), y(&rt), u(&rt));
+        }
+    }
 }
