@@ -447,25 +447,10 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
         window: Window::Hann,
         detrend: Detrend::Constant,
     };
-    let frfs = set
-        .runs
-        .iter()
-        .map(|(c, rec)| {
-            estimate_frf(
-                rec,
-                &[m.disturbance.as_str()],
-                &[m.output.as_str()],
-                &config,
-                Estimator::H1,
-                None,
-                None,
-            )
-            .map_err(|source| EvalError::Spectral {
-                controller: c.clone(),
-                source,
-            })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let frfs: Vec<FrfEstimate> = closed_loop_frfs(set, &config)?
+        .into_iter()
+        .map(|(_, e)| e)
+        .collect();
     let open = set
         .runs
         .iter()
@@ -555,6 +540,69 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
         band_hz,
         runs,
     })
+}
+
+/// The closed-loop FRF disturbance -> output of every run (paper Figs 12–13): Welch H1 with
+/// `config` over the whole band, with the coherence, in manifest order. [`evaluate_runs`] uses
+/// it with Hann, 2/3 overlap and its segment length; the paper's plan is
+/// [`crate::experiments::scenario::paper_random_welch`].
+pub fn closed_loop_frfs(
+    set: &RunSet,
+    config: &WelchConfig,
+) -> Result<Vec<(String, FrfEstimate)>, EvalError> {
+    let m = &set.manifest;
+    set.runs
+        .iter()
+        .map(|(c, rec)| {
+            estimate_frf(
+                rec,
+                &[m.disturbance.as_str()],
+                &[m.output.as_str()],
+                config,
+                Estimator::H1,
+                None,
+                None,
+            )
+            .map(|e| (c.clone(), e))
+            .map_err(|source| EvalError::Spectral {
+                controller: c.clone(),
+                source,
+            })
+        })
+        .collect()
+}
+
+/// The controller's own FRF from the measured output to each actuator voltage (paper Fig 14,
+/// spillover): Welch H2 (`S_uu / S_uy` per actuator: unbiased by noise on the actuator side, which
+/// the actuator input noise is) with `config`,
+/// one per run except [`OPEN_LOOP`], in manifest order. Excitation = the output channel,
+/// responses = the manifest's actuator channels (applied volts), so recorded lab runs work too.
+pub fn controller_frfs(
+    set: &RunSet,
+    config: &WelchConfig,
+) -> Result<Vec<(String, FrfEstimate)>, EvalError> {
+    let m = &set.manifest;
+    let actuators: Vec<&str> = m.actuators.iter().map(String::as_str).collect();
+    set.runs
+        .iter()
+        .filter(|(c, _)| c != OPEN_LOOP)
+        .map(|(c, rec)| {
+            estimate_frf(
+                rec,
+                &[m.output.as_str()],
+                &actuators,
+                config,
+                Estimator::H2,
+                None,
+                None,
+            )
+            .map(|e| (c.clone(), e))
+            .map_err(|source| EvalError::Spectral {
+                controller: c.clone(),
+                source,
+            })
+        })
+        .collect()
 }
 
 /// A channel the manifest names (present when the set came from [`crate::runs::read_runs`]).

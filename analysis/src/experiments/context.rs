@@ -345,38 +345,25 @@ impl ExperimentContext {
         }))
     }
 
-    /// The LQG on the design model with output weight `q` (`Qy = q I`, `R = I`) and the design's
-    /// observer noise model on the plant states (`Qf = qf_b B B' + qf_i I` as noise through
-    /// `G = [B I]` with `Qn = blockdiag(qf_b I, qf_i I)`, `Rn = rf I`), so that its estimator is
-    /// as fast as the MPC's; clipped at the limit in design units.
+    /// The LQG on the design model with output weight `q` (`Qy = q I`, `R = I`): process noise
+    /// through the disturbance input `G = H` with the saturation force's variance, measurement
+    /// noise the design observer's `Rf` (so that the estimator is no faster than the MPC's:
+    /// the LDV's own noise would give an estimator that destabilises the unmodelled modes),
+    /// clipped at the limit in design units.
     pub(crate) fn lqg_controller(&self, q: f64) -> Result<Lqg, ExperimentError> {
         let d = &self.design;
         let sys = &d.plant.sys;
-        let (n, m, p) = (sys.nstates(), sys.ninputs(), sys.noutputs());
-        let o = &d.config.observer;
-        let g = Mat::from_fn(n, m + n, |i, j| {
-            if j < m {
-                sys.b()[(i, j)]
-            } else if j - m == i {
-                1.0
-            } else {
-                0.0
-            }
-        });
-        let qn = Mat::from_fn(m + n, m + n, |i, j| match (i == j, i < m) {
-            (true, true) => o.qf_b,
-            (true, false) => o.qf_i,
-            _ => 0.0,
-        });
+        let (m, p, r) = (sys.ninputs(), sys.noutputs(), d.plant.h.ncols());
         let settings = LqgSettings {
             output_weight: Mat::<f64>::identity(p, p) * faer::Scale(q),
             input_weight: Mat::<f64>::identity(m, m),
-            process_noise: qn,
-            measurement_noise: Mat::<f64>::identity(p, p) * faer::Scale(o.rf),
+            process_noise: Mat::<f64>::identity(r, r)
+                * faer::Scale(self.saturation_force_n.powi(2)),
+            measurement_noise: Mat::<f64>::identity(p, p) * faer::Scale(d.config.observer.rf),
             u_max: vec![self.setup.u_max / self.command_scale; m],
             form: Default::default(),
         };
-        Ok(Lqg::new(sys, &g, &settings)?)
+        Ok(Lqg::new(sys, &d.plant.h, &settings)?)
     }
 
     /// The closed loop on the truth model.

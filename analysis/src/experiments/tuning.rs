@@ -22,7 +22,7 @@
 use super::context::ExperimentContext;
 use super::{ControllerKind, ExperimentError, Scenario};
 use crate::evaluate::saturation;
-use crate::sim::{ClosedLoop, Role, Run, Setup};
+use crate::sim::{Role, Run};
 use avc_control::controller::Controller;
 use avc_control::pid::{AntiWindup, Pid, PidChannel, PidSettings};
 use avc_control::riccati::eigenvalues_by_modulus;
@@ -37,6 +37,8 @@ pub const PID_STABILITY_MARGIN: f64 = 1e-6;
 pub const PID_HALVINGS: usize = 10;
 /// Bisection steps of the LQG weight search.
 pub const LQG_BISECTIONS: usize = 30;
+/// Decades of the LQG weight scan, `q = 10^0 .. 10^LQG_DECADES`.
+pub const LQG_DECADES: usize = 12;
 /// Length of the PID pulse test, s (the first pulse period plus its 0.5 s delay).
 pub const PID_TEST_S: f64 = 5.5;
 
@@ -83,50 +85,6 @@ impl LqgTuning {
             evaluations: 0,
         }
     }
-}
-
-/// The design model as a simulator plant: actuators then the disturbance inputs (`[B H]`).
-fn design_model(ctx: &ExperimentContext) -> Result<(StateSpace, Setup), ExperimentError> {
-    let dp = &ctx.design.plant;
-    let sys = &dp.sys;
-    let (n, m, r) = (sys.nstates(), sys.ninputs(), dp.h.ncols());
-    let b = Mat::from_fn(n, m + r, |i, j| {
-        if j < m {
-            sys.b()[(i, j)]
-        } else {
-            dp.h[(i, j - m)]
-        }
-    });
-    let d = Mat::from_fn(sys.noutputs(), m + r, |i, j| {
-        if j < m {
-            sys.d()[(i, j)]
-        } else {
-            0.0
-        }
-    });
-    let mut inputs = sys.inputs().to_vec();
-    inputs.extend(dp.disturbance_inputs.iter().cloned());
-    let model = StateSpace::new(
-        sys.domain(),
-        sys.a().clone(),
-        b,
-        sys.c().clone(),
-        d,
-        inputs,
-        sys.outputs().to_vec(),
-    )?;
-    let setup = Setup {
-        actuators: sys.inputs().to_vec(),
-        disturbances: dp.disturbance_inputs.clone(),
-        measured: sys.outputs().to_vec(),
-        u_max: ctx.setup.u_max / ctx.command_scale,
-        sensor_noise_rms: 0.0,
-        input_noise_rms: 0.0,
-        seed: 0,
-        output_delay: 0,
-        input_delay: 0,
-    };
-    Ok((model, setup))
 }
 
 /// Eigenvalues this close to `z = 1` are left out of [`pid_loop_radius`].
@@ -318,48 +276,36 @@ pub fn tune_lqg(ctx: &ExperimentContext) -> Result<LqgTuning, ExperimentError> {
         };
         saturation_time(&sim.run(&mut c as &mut dyn Controller, &[&w])?, u_max)
     };
-    let (mut lo, mut hi) = (0.0f64, 12.0f64);
-    let (mut t_lo, mut t_hi) = (time_at(lo)?, time_at(hi)?);
-    for _ in 0..4 {
-        if t_lo <= target {
-            break;
-        }
-        lo -= 4.0;
-        t_lo = time_at(lo)?;
-    }
-    for _ in 0..4 {
-        if t_hi >= target {
-            break;
-        }
-        hi += 4.0;
-        t_hi = time_at(hi)?;
-    }
-    if !(t_lo <= target && target <= t_hi) {
-        return Err(ExperimentError::Tuning(format!(
-            "no LQG weight in 1e{lo}..1e{hi} matches the MPC's {target} s in saturation \
-             (LQG: {t_lo} .. {t_hi} s)"
-        )));
-    }
-    let sample = ctx.design.config.ts;
-    let (mut best_q, mut best_t) = if (t_hi - target).abs() < (target - t_lo).abs() {
-        (hi, t_hi)
-    } else {
-        (lo, t_lo)
-    };
-    for _ in 0..LQG_BISECTIONS {
-        if (best_t - target).abs() < 0.5 * sample {
-            break;
-        }
-        let mid = 0.5 * (lo + hi);
-        let t = time_at(mid)?;
-        if (t - target).abs() < (best_t - target).abs() {
-            best_q = mid;
-            best_t = t;
-        }
-        if t < target {
-            lo = mid;
-        } else {
-            hi = mid;
+    // scan: one run per decade; the first decade where the time crosses the target brackets it
+    let grid: Vec<f64> = (0..=LQG_DECADES).map(|k| k as f64).collect();
+    let times = grid
+        .iter()
+        .map(|&lq| time_at(lq))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (mut best_q, mut best_t) = grid
+        .iter()
+        .zip(&times)
+        .map(|(q, t)| (*q, *t))
+        .min_by(|a, b| (a.1 - target).abs().total_cmp(&(b.1 - target).abs()))
+        .unwrap_or((0.0, f64::INFINITY));
+    if let Some(k) = (1..grid.len()).find(|&k| times[k - 1] < target && times[k] >= target) {
+        let (mut lo, mut hi) = (grid[k - 1], grid[k]);
+        let sample = ctx.design.config.ts;
+        for _ in 0..LQG_BISECTIONS {
+            if (best_t - target).abs() < 0.5 * sample {
+                break;
+            }
+            let mid = 0.5 * (lo + hi);
+            let t = time_at(mid)?;
+            if (t - target).abs() < (best_t - target).abs() {
+                best_q = mid;
+                best_t = t;
+            }
+            if t < target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
         }
     }
     Ok(LqgTuning {
@@ -368,80 +314,4 @@ pub fn tune_lqg(ctx: &ExperimentContext) -> Result<LqgTuning, ExperimentError> {
         saturation_s: Some(best_t),
         evaluations,
     })
-}
-
-#[cfg(test)]
-mod scratch {
-    use super::*;
-    use crate::rig::config::RigConfig;
-    use crate::experiments::BaselineSettings;
-
-    fn rms(x: &[f64]) -> f64 {
-        (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
-    }
-
-    #[test]
-    #[ignore]
-    fn explore() {
-        let path = std::env::var("DESIGN").unwrap();
-        let d = avc_control::design_file::read_design(std::path::Path::new(&path)).unwrap();
-        let mut rig = RigConfig::default();
-        if let Ok(m) = std::env::var("MODES") { rig.modes.count = m.parse().unwrap(); }
-        if std::env::var("NONOISE").is_ok() {
-            rig.noise.enabled = false;
-        }
-        let ctx = ExperimentContext::new(&rig, &d, &BaselineSettings::default()).unwrap();
-        {
-            let setup = ctx.setup();
-            let act: Vec<&str> = setup.actuators.iter().map(String::as_str).collect();
-            let meas: Vec<&str> = setup.measured.iter().map(String::as_str).collect();
-            let seen = ctx.plant.select(&act, &meas).unwrap();
-            for ch in 0..2 { for (kp, ki, kd) in [(0.1,0.0,0.0),(-0.1,0.0,0.0),(0.0,10.0,0.0),(0.0,-10.0,0.0),(0.0,0.0,1e-3),(0.0,0.0,-1e-3)] {
-                let mut s = avc_control::pid::PidSettings::reference_default();
-                s.channels[1-ch].kp = 0.0; s.channels[1-ch].ki = 0.0; s.channels[1-ch].kd = 0.0;
-                s.channels[ch].kp = kp; s.channels[ch].ki = ki; s.channels[ch].kd = kd; s.channels[ch].derivative_filter = PID_DERIVATIVE_FILTER_S;
-                eprintln!("ch {ch} kp {kp} ki {ki} kd {kd}: radius {}", pid_loop_radius(&seen, &s).unwrap());
-            }}
-            eprintln!("tuned: {:?}", ctx.pid().unwrap());
-        }
-        let (model, setup) = design_model(&ctx).unwrap();
-        let w = ctx.disturbance(Scenario::Pulse, Some(5.5)).unwrap();
-        let mut setup = setup;
-        if std::env::var("NOLIMIT").is_ok() { setup.u_max = f64::INFINITY; }
-        let simd = ClosedLoop::new(&model, setup).unwrap();
-        {
-            use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions};
-            let opts = RuntimeOptions { drc: false, constrained: false, ..RuntimeOptions::from_design(&d) };
-            let mut mpc = RepetitiveMpc::new(&d, opts.clone()).unwrap();
-            let mut s2 = simd.setup().clone();
-            s2.u_max = f64::INFINITY;
-            let sim2 = ClosedLoop::new(&model, s2).unwrap();
-            let r = sim2.run(&mut mpc, &[&w]).unwrap();
-            let y = rms(r.with_role(Role::Output).next().unwrap().data.as_slice());
-            let u = r.with_role(Role::Applied).next().unwrap().data.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            eprintln!("unconstrained MPC on design model, no limit: y {y:.4e} max u {u:.4e}");
-            let mut st = ctx.setup().clone();
-            st.u_max = f64::INFINITY;
-            let simt = ClosedLoop::new(&ctx.plant, st).unwrap();
-            for sc in [Scenario::Pulse, Scenario::Chirp, Scenario::Random, Scenario::Saturation] {
-                let w = ctx.disturbance(sc, None).unwrap();
-                let mut c = super::super::context::Scaled { inner: Box::new(RepetitiveMpc::new(&d, opts.clone()).unwrap()), scale: ctx.command_scale };
-                let r = simt.run(&mut c, &[&w]).unwrap();
-                let u = r.with_role(Role::Applied).map(|c| c.data.iter().fold(0.0f64, |a, v| a.max(v.abs()))).fold(0.0, f64::max);
-                let y = rms(r.with_role(Role::Output).next().unwrap().data.as_slice());
-                eprintln!("{sc}: amplitude {:.4e}, unconstrained MPC on truth: peak u {u:.1} V, y {y:.3e}", ctx.amplitude(sc));
-            }
-        }
-        let simt = ctx.closed_loop().unwrap();
-        for kind in [ControllerKind::Open, ControllerKind::Mpc, ControllerKind::Pid, ControllerKind::Lqg] {
-            let mut c = ctx.controller(kind).unwrap();
-            // design model in design units: undo the scale
-            let mut inner = super::super::context::Scaled { inner: ctx.controller(kind).unwrap(), scale: 1.0 / ctx.command_scale };
-            let rd = simd.run(&mut inner, &[&w]).unwrap();
-            let rt = simt.run(c.as_mut(), &[&w]).unwrap();
-            let y = |r: &Run| rms(r.with_role(Role::Output).next().unwrap().data.as_slice());
-            let u = |r: &Run| r.with_role(Role::Applied).next().unwrap().data.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            eprintln!("{kind}: design model y {:.4e} u {:.4e} | truth y {:.4e} u {:.4e}", y(&rd), u(&rd), y(&rt), u(&rt));
-        }
-    }
 }

@@ -1,0 +1,115 @@
+//! The experiments on the virtual rig: properties of the closed loops, on short signals.
+//!
+//! The design: the 6-state plant identified from `datasets/rig/plant_frf.csv` (`avc identify
+//! --order 6 --fmax 250 --inputs piezo1,piezo2,shaker --d-zero`, copied to `tests/data/`; inputs
+//! in DAQ volts), the paper's disturbance generator S, and the settings the rig needs:
+//! `umax = 2` (200 V at the patches through the gain-100 amplifier), `r_weight = 30` (the
+//! paper's 3e-3 per actuator volt squared, in DAQ volts) and `rf = 2` (a slower observer: with the
+//! paper's 2e-4 the loop destabilises the truth's unmodelled 416 Hz mode).
+
+use avc_analysis::evaluate::{
+    closed_loop_frfs, controller_frfs, evaluate_runs, AnalyzeSettings,
+};
+use avc_analysis::experiments::{
+    run_scenario_for, BaselineSettings, ControllerKind, ExperimentContext, Scenario,
+};
+use avc_analysis::rig::config::RigConfig;
+use avc_control::design::{DesignConfig, RepetitiveDesign};
+use avc_ident::model_io::read_model;
+use std::path::Path;
+
+fn design() -> RepetitiveDesign {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let plant = read_model(&root.join("tests/data/rig_plant.json")).unwrap();
+    let dist = read_model(&root.join("../datasets/appendix_a/disturbance.json")).unwrap();
+    let mut config = DesignConfig::default();
+    config.constraints.umax = vec![2.0];
+    config.mpc.r_weight = 30.0;
+    config.observer.rf = 2.0;
+    RepetitiveDesign::new(&plant, &dist, &config).unwrap()
+}
+
+fn context() -> ExperimentContext {
+    ExperimentContext::new(&RigConfig::default(), &design(), &BaselineSettings::default()).unwrap()
+}
+
+#[test]
+fn names_parse_and_print() {
+    for s in Scenario::ALL {
+        assert_eq!(s.name().parse::<Scenario>().unwrap(), s);
+    }
+    for c in ControllerKind::ALL {
+        assert_eq!(c.name().parse::<ControllerKind>().unwrap(), c);
+    }
+    assert!("pulses".parse::<Scenario>().is_err());
+    assert!("mpc+drc".parse::<ControllerKind>().is_err());
+}
+
+#[test]
+fn units_and_limits_of_the_rig() {
+    let ctx = context();
+    // the identified plant has DAQ-volt inputs: commands are scaled by the amplifier gain
+    assert_eq!(ctx.command_scale(), 100.0);
+    assert_eq!(ctx.setup().u_max, 200.0);
+    let m = ctx.modes_hz();
+    assert!(m.len() == 5 && (m[0] - 16.07).abs() < 0.05 && (m[3] - 416.5).abs() < 0.5);
+    // the paper's design constrains 200 "V" of DAQ input: 20 kV at the patch, refused
+    let mut d = design();
+    d.constraints.umax = vec![200.0];
+    let e = ExperimentContext::new(&RigConfig::default(), &d, &BaselineSettings::default());
+    assert!(matches!(
+        e,
+        Err(avc_analysis::experiments::ExperimentError::ConstraintAboveLimit { .. })
+    ));
+}
+
+/// 16 s of the random scenario: the MPCs attenuate the first three modes and stay within the
+/// limit; the closed-loop coherence is high away from the resonances.
+#[test]
+fn mpc_attenuates_the_first_modes_on_random_noise() {
+    let ctx = context();
+    let kinds = [ControllerKind::Open, ControllerKind::Mpc, ControllerKind::MpcDrc];
+    let set = run_scenario_for(&ctx, Scenario::Random, Some(16.0), &kinds, &mut |_, _| {}).unwrap();
+    assert_eq!(set.manifest.u_max, 200.0);
+    let r = evaluate_runs(&set, &AnalyzeSettings::default()).unwrap();
+    for run in &r.runs[1..] {
+        let v = run.versus_open.as_ref().unwrap();
+        for (k, want) in [(0, 6.0), (1, 6.0), (2, 3.0)] {
+            assert!(
+                v.modes[k].attenuation_db > want,
+                "{} mode {}: {:?}",
+                run.controller,
+                k + 1,
+                v.modes[k]
+            );
+        }
+        assert!(run.actuators.iter().all(|a| a.saturation.violations == 0));
+        assert!(run.actuators.iter().all(|a| a.saturation.max_abs <= 200.0));
+    }
+    let config = avc_ident::spectral::WelchConfig {
+        nperseg: r.nperseg,
+        ..ctx.welch()
+    };
+    let frfs = closed_loop_frfs(&set, &config).unwrap();
+    assert_eq!(frfs.len(), 3);
+    let ctl = controller_frfs(&set, &config).unwrap();
+    assert_eq!(ctl.len(), 2);
+    assert_eq!(ctl[0].1.frf.inputs(), ["ldv"]);
+    assert_eq!(ctl[0].1.frf.outputs(), ["piezo1", "piezo2"]);
+}
+
+/// The PID tuning is deterministic, improves on the open loop on its pulse test, and keeps the
+/// truth loop stable; the LQG weight search matches (or approaches) the MPC's saturation time.
+#[test]
+fn baselines_are_tuned_reproducibly() {
+    let ctx = context();
+    let pid = ctx.pid().unwrap().clone();
+    let ratio = pid.cost_ratio.unwrap();
+    assert!(ratio < 0.8, "pulse-test RMS ratio {ratio}");
+    let again = context();
+    assert_eq!(again.pid().unwrap(), &pid);
+    let lqg = ctx.lqg().unwrap();
+    let (target, got) = (lqg.target_saturation_s.unwrap(), lqg.saturation_s.unwrap());
+    assert!(target > 1.0, "the MPC saturates in the saturation scenario: {target} s");
+    assert!(got > 0.5 * target, "LQG {got} s vs MPC {target} s");
+}
