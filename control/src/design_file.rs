@@ -163,3 +163,51 @@ pub fn read_design(path: &Path) -> Result<RepetitiveDesign, DesignFileError> {
     })?;
     parse_design(&text, path)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use avc_ident::model_io::read_model;
+
+    fn design() -> RepetitiveDesign {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../datasets/appendix_a");
+        let plant = read_model(&root.join("plant.json")).unwrap();
+        let dist = read_model(&root.join("disturbance.json")).unwrap();
+        RepetitiveDesign::new(&plant, &dist, &DesignConfig::default()).unwrap()
+    }
+
+    #[test]
+    fn a_written_design_reads_back_and_edits_are_refused() {
+        let d = design();
+        let text = d.to_json();
+        let path = Path::new("design.json");
+        let back = parse_design(&text, path).unwrap();
+        assert_eq!(back.to_json(), text, "rebuilt design writes the same bytes");
+        // a hand-edited gain is refused, naming the field
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["mpc"]["k"][0][0] = serde_json::json!(v["mpc"]["k"][0][0].as_f64().unwrap() * 1.01);
+        assert!(matches!(
+            parse_design(&v.to_string(), path),
+            Err(DesignFileError::Mismatch { field: "mpc.k", .. })
+        ));
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v.as_object_mut().unwrap().remove("sources");
+        assert!(matches!(
+            parse_design(&v.to_string(), path),
+            Err(DesignFileError::NoSources { .. })
+        ));
+        v["format"] = serde_json::json!("avc-design-0");
+        assert!(matches!(
+            parse_design(&v.to_string(), path),
+            Err(DesignFileError::Format { .. })
+        ));
+        assert!(matches!(
+            parse_design("{", path),
+            Err(DesignFileError::Json { line: 1, .. })
+        ));
+        assert!(matches!(
+            read_design(Path::new("/nonexistent/design.json")),
+            Err(DesignFileError::Io { .. })
+        ));
+    }
+}

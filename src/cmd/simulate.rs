@@ -31,7 +31,11 @@ pub struct Args {
     #[arg(long)]
     scenario: String,
     /// Controllers, comma-separated: open, mpc, mpc-drc, pid, lqg.
-    #[arg(long, value_delimiter = ',', default_value = "open,mpc,mpc-drc,pid,lqg")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "open,mpc,mpc-drc,pid,lqg"
+    )]
     controllers: Vec<String>,
     /// Rig configuration TOML (default: the embedded default rig, `datasets/rig/rig.toml`).
     #[arg(long)]
@@ -87,7 +91,7 @@ pub fn run(a: Args) -> CmdResult {
         }
         if let Some(r) = t.cost_ratio {
             println!(
-                "pid tuning: pulse-test RMS {:.4} x open loop on the design model, {} evaluations",
+                "pid tuning: pulse-test RMS {:.4} x open loop on the rig, {} evaluations",
                 r, t.evaluations
             );
         }
@@ -108,13 +112,9 @@ pub fn run(a: Args) -> CmdResult {
             .progress_chars("=> "),
     );
     bar.set_message(format!("simulating {}", scenario));
-    let set = run_scenario_for(
-        &ctx,
-        scenario,
-        a.duration,
-        &controllers,
-        &mut |done, _| bar.set_position(done as u64),
-    )?;
+    let set = run_scenario_for(&ctx, scenario, a.duration, &controllers, &mut |done, _| {
+        bar.set_position(done as u64)
+    })?;
     bar.finish_and_clear();
     write_runs(&set, &a.out)?;
     println!(
