@@ -44,13 +44,13 @@ pub enum DesignFileError {
         path: PathBuf,
         field: &'static str,
         #[source]
-        source: ModelFileError,
+        source: Box<ModelFileError>,
     },
     #[error("{path}: the stored models and settings do not give a design: {source}")]
     Design {
         path: PathBuf,
         #[source]
-        source: DesignError,
+        source: Box<DesignError>,
     },
     #[error(
         "{path}: field `{field}`: the stored matrix differs from the rebuilt one by {rel_error:e} \
@@ -127,13 +127,18 @@ pub fn parse_design(text: &str, path: &Path) -> Result<RepetitiveDesign, DesignF
         parse_model(&v.to_string(), path).map_err(|source| DesignFileError::Model {
             path: p(),
             field,
-            source,
+            source: Box::new(source),
         })
     };
     let plant = model("plant", &sources.plant)?;
     let disturbance = model("disturbance", &sources.disturbance)?;
-    let design = RepetitiveDesign::new(&plant, &disturbance, &stored.settings)
-        .map_err(|source| DesignFileError::Design { path: p(), source })?;
+    let design =
+        RepetitiveDesign::new(&plant, &disturbance, &stored.settings).map_err(|source| {
+            DesignFileError::Design {
+                path: p(),
+                source: Box::new(source),
+            }
+        })?;
     for (field, s, m) in [
         ("augmented.a", &stored.augmented.a, &design.aug.a),
         ("mpc.k", &stored.mpc.k, &design.mpc.k),
@@ -144,7 +149,7 @@ pub fn parse_design(text: &str, path: &Path) -> Result<RepetitiveDesign, DesignF
         ),
     ] {
         let rel_error = rel_difference(s, m);
-        if !(rel_error <= AGREEMENT_TOL) {
+        if rel_error.is_nan() || rel_error > AGREEMENT_TOL {
             return Err(DesignFileError::Mismatch {
                 path: p(),
                 field,
