@@ -79,7 +79,12 @@ fn short_run_and_errors() {
     let run = |a: Vec<String>| avc(&a.iter().map(String::as_str).collect::<Vec<_>>());
     let o = run(args("random", "open,mpc-drc"));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let set = avc_analysis::runs::read_runs(&runs).unwrap();
+    let set = avc_analysis::runs::read_runs(
+        &runs,
+        avc_ident::import::Format::Auto,
+        &avc_ident::import::RecordOptions::default(),
+    )
+    .unwrap();
     assert_eq!(set.manifest.controllers, ["open", "mpc-drc"]);
     assert_eq!(set.manifest.u_max, 200.0);
     assert_eq!(set.runs[0].1.len(), 4000);
