@@ -26,6 +26,7 @@ enum Command {
     Identify(cmd::identify::Args),
     Rig(cmd::rig::Args),
     Analyze(cmd::analyze::Args),
+    Paper(cmd::paper::Args),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +40,7 @@ fn main() -> ExitCode {
         Command::Identify(a) => cmd::identify::run(a),
         Command::Rig(a) => cmd::rig::run(a),
         Command::Analyze(a) => cmd::analyze::run(a),
+        Command::Paper(a) => cmd::paper::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -370,6 +370,8 @@ impl Figure {
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
+        enc.set_compression(png::Compression::Best);
+        enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
         let mut writer = enc.write_header().map_err(png_err)?;
         writer.write_image_data(&rgb).map_err(png_err)?;
         writer.finish().map_err(png_err)?;

@@ -5,10 +5,12 @@
 //! - [`sim`]: the closed-loop simulator (plant, controller, noise, actuator limit);
 //! - [`runs`]: the runs directory (manifest + one time record per controller);
 //! - [`evaluate`]: attenuation per mode, RMS ratios, saturation, observer error;
-//! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font).
+//! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font);
+//! - [`paper`]: the whole study of the paper in one call (`avc paper`).
 
 pub mod evaluate;
 pub mod figures;
+pub mod paper;
 pub mod rig;
 pub mod runs;
 pub mod signals;

@@ -3,7 +3,6 @@
 use super::CmdResult;
 use avc_ident::frf::{read_frf, Frf};
 use avc_ident::lti::StateSpace;
-use avc_ident::modal::modal_form;
 use avc_ident::model_io::write_model;
 use avc_ident::subspace::fit::{fit_report, to_db};
 use avc_ident::subspace::order::DEFAULT_REL_TOL;
@@ -247,16 +246,10 @@ pub fn run(a: Args) -> CmdResult {
     };
     let id =
         identify(&a, &frf, weights.as_deref()).map_err(|e| format!("{}: {e}", a.frf.display()))?;
-    let named = id
-        .model
-        .renamed(frf.inputs().to_vec(), frf.outputs().to_vec())?;
-    let model = match modal_form(&named) {
-        Ok(m) => m.sys,
-        Err(e) => {
-            println!("note: no real modal form ({e}); the model is written as identified");
-            named
-        }
-    };
+    let (model, no_modal) = id.named_modal(frf.inputs().to_vec(), frf.outputs().to_vec())?;
+    if let Some(e) = no_modal {
+        println!("note: no real modal form ({e}); the model is written as identified");
+    }
     print_summary(&id, &model, &frf)?;
     let desc = format!(
         "subspace identification (McKelvey-Akcay-Ljung) of {}: order {}, q = {}",

@@ -7,6 +7,7 @@ pub mod design;
 pub mod frf;
 pub mod identify;
 pub mod inspect;
+pub mod paper;
 pub mod rig;
 
 /// Every subcommand returns this; `main` prints the error on one line and exits 2.

@@ -194,6 +194,22 @@ pub struct Identified {
     pub reflected: usize,
 }
 
+impl Identified {
+    /// The model with the data's channel names, in real modal form ([`crate::modal`]) when its A
+    /// has one; otherwise as identified, with the reason the modal form failed.
+    pub fn named_modal(
+        &self,
+        inputs: Vec<String>,
+        outputs: Vec<String>,
+    ) -> Result<(StateSpace, Option<LtiError>), LtiError> {
+        let named = self.model.renamed(inputs, outputs)?;
+        Ok(match crate::modal::modal_form(&named) {
+            Ok(m) => (m.sys, None),
+            Err(e) => (named, Some(e)),
+        })
+    }
+}
+
 /// Continuous-time settings: the bilinear scaling `alpha` (rad/s), default `omega_max / 3`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContinuousOptions {

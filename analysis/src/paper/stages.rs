@@ -1,0 +1,212 @@
+//! The stages of the study before the closed-loop experiments: the rig measurements, the
+//! identification of the plant and of the disturbance model, and the repetitive MPC design.
+//!
+//! 1. **Measure** ([`measure`]): the two experiments of the embedded dataset
+//!    ([`dataset::PLANT`], [`dataset::DISTURBANCE`]) on the rig, Welch H1 with coherence
+//!    (paper section 3), the same FRFs as `datasets/rig/*.csv`.
+//! 2. **Identify** ([`identify`]): McKelvey–Akçay–Ljung through the bilinear map (continuous),
+//!    D = 0, unstable poles mirrored, real modal form: the 6-state plant `piezo1, piezo2, shaker ->
+//!    ldv` on 1–250 Hz (paper: 0–250 Hz) and the 12-state disturbance path `shaker -> ldv` on
+//!    1–800 Hz, whose A is the generator S of eq. (2) ([`disturbance_generator`]). Lines below
+//!    1 Hz are left out: the piezo patches have no static path to the velocity (0.125 Hz is
+//!    noise), and the same band is plotted in the figures.
+//! 3. **Design** ([`design`]): [`RepetitiveDesign`] with the paper's defaults and the internal
+//!    model of the lowest oscillatory mode of the identified S ([`first_oscillatory_mode`]; the
+//!    paper's `osc103.86`, 16.53 Hz, is the first mode of its own S).
+
+use crate::rig::config::RigConfig;
+use crate::rig::dataset;
+use crate::rig::measure::{MeasureError, Measurement};
+use crate::rig::truth::TruthModel;
+use avc_control::design::{DesignConfig, DesignError, RepetitiveDesign};
+use avc_control::internal_model::{generator_modes, InternalModelError};
+use avc_ident::discretize::expm;
+use avc_ident::frf::{Frf, FrfError};
+use avc_ident::lti::{Domain, LtiError, StateSpace};
+use avc_ident::subspace::fit::{fit_report, FitReport};
+use avc_ident::subspace::{
+    identify_continuous, ContinuousOptions, Feedthrough, FrfData, Identified, Options, Order,
+    Stability, SubspaceError,
+};
+use faer::Mat;
+
+/// Why a stage failed.
+#[derive(Debug, thiserror::Error)]
+pub enum StageError {
+    #[error("measurement: {0}")]
+    Measure(#[from] MeasureError),
+    #[error("{which}: band selection: {source}")]
+    Band {
+        which: &'static str,
+        #[source]
+        source: FrfError,
+    },
+    #[error("{which}: identification: {source}")]
+    Identify {
+        which: &'static str,
+        #[source]
+        source: SubspaceError,
+    },
+    #[error("{which}: model: {source}")]
+    Model {
+        which: &'static str,
+        #[source]
+        source: LtiError,
+    },
+    #[error("internal model: {0}")]
+    InternalModel(#[from] InternalModelError),
+    #[error("the identified disturbance generator has no oscillatory mode")]
+    NoOscillatoryMode,
+    #[error("design: {0}")]
+    Design(#[from] DesignError),
+}
+
+/// The rig, its truth model and the two measured FRFs.
+#[derive(Clone, Debug)]
+pub struct Measured {
+    pub config: RigConfig,
+    pub truth: TruthModel,
+    /// piezo1, piezo2, shaker -> ldv, 0–250 Hz.
+    pub plant: Measurement,
+    /// shaker -> ldv, 0–800 Hz.
+    pub disturbance: Measurement,
+}
+
+/// Run the two measurement experiments on the default rig.
+pub fn measure() -> Result<Measured, StageError> {
+    let config = RigConfig::default();
+    let truth = TruthModel::new(&config).map_err(MeasureError::from)?;
+    let plant = dataset::PLANT.run(&config)?;
+    let disturbance = dataset::DISTURBANCE.run(&config)?;
+    Ok(Measured {
+        config,
+        truth,
+        plant,
+        disturbance,
+    })
+}
+
+/// What one identification needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IdentSpec {
+    /// Label in errors and tables.
+    pub which: &'static str,
+    pub order: usize,
+    /// Band used, Hz.
+    pub fmin_hz: f64,
+    pub fmax_hz: f64,
+}
+
+/// The plant: 6 states on 1–250 Hz.
+pub const PLANT: IdentSpec = IdentSpec {
+    which: "plant",
+    order: 6,
+    fmin_hz: 1.0,
+    fmax_hz: 250.0,
+};
+
+/// The disturbance path: 12 states on 1–800 Hz.
+pub const DISTURBANCE: IdentSpec = IdentSpec {
+    which: "disturbance",
+    order: 12,
+    fmin_hz: 1.0,
+    fmax_hz: 800.0,
+};
+
+/// An identified model with the data it was fitted to.
+#[derive(Clone, Debug)]
+pub struct IdentifiedModel {
+    pub spec: IdentSpec,
+    /// The measured FRF in the band used.
+    pub frf: Frf,
+    pub id: Identified,
+    /// Continuous, real modal form, the FRF's channel names.
+    pub model: StateSpace,
+    /// Relative FRF error per channel and overall.
+    pub fit: FitReport,
+}
+
+/// Identify a model of `spec.order` states from `frf` in `spec`'s band (see the module docs).
+pub fn identify(frf: &Frf, spec: IdentSpec) -> Result<IdentifiedModel, StageError> {
+    let which = spec.which;
+    let frf = frf
+        .band(spec.fmin_hz, spec.fmax_hz)
+        .map_err(|source| StageError::Band { which, source })?;
+    let data = FrfData {
+        freqs_hz: frf.freqs_hz(),
+        g: frf.h(),
+        weights: None,
+    };
+    let opts = ContinuousOptions {
+        common: Options {
+            order: Order::Fixed(spec.order),
+            q: None,
+            feedthrough: Feedthrough::Zero,
+            stability: Stability::Reflect,
+        },
+        alpha: None,
+    };
+    let id = identify_continuous(&data, &opts)
+        .map_err(|source| StageError::Identify { which, source })?;
+    let model_err = |source| StageError::Model { which, source };
+    let (model, _) = id
+        .named_modal(frf.inputs().to_vec(), frf.outputs().to_vec())
+        .map_err(model_err)?;
+    let fit = fit_report(&model, frf.freqs_hz(), frf.h()).map_err(model_err)?;
+    Ok(IdentifiedModel {
+        spec,
+        frf,
+        id,
+        model,
+        fit,
+    })
+}
+
+/// The disturbance generator of eq. (2) from an identified disturbance path: `S = A`, `E = C`,
+/// no inputs, output `d` (model JSON's generator convention).
+pub fn disturbance_generator(path: &StateSpace) -> Result<StateSpace, LtiError> {
+    let n = path.nstates();
+    StateSpace::new(
+        Domain::Continuous,
+        path.a().clone(),
+        Mat::zeros(n, 0),
+        path.c().clone(),
+        Mat::zeros(path.noutputs(), 0),
+        Vec::new(),
+        path.outputs().to_vec(),
+    )
+}
+
+/// The label (`osc<rad/s>`) of the lowest-frequency oscillatory mode of a continuous generator
+/// discretised at `ts`.
+pub fn first_oscillatory_mode(generator: &StateSpace, ts: f64) -> Result<String, StageError> {
+    let sd = expm(&(generator.a() * faer::Scale(ts)));
+    generator_modes(&sd, ts)?
+        .into_iter()
+        .find(|m| m.label.starts_with("osc"))
+        .map(|m| m.label)
+        .ok_or(StageError::NoOscillatoryMode)
+}
+
+/// The design and the generator it used.
+#[derive(Clone, Debug)]
+pub struct Designed {
+    pub generator: StateSpace,
+    pub design: RepetitiveDesign,
+}
+
+/// The repetitive MPC (+ DRC) of the identified plant and disturbance path (module docs).
+pub fn design(plant: &StateSpace, disturbance_path: &StateSpace) -> Result<Designed, StageError> {
+    let generator =
+        disturbance_generator(disturbance_path).map_err(|source| StageError::Model {
+            which: "disturbance generator",
+            source,
+        })?;
+    let defaults = DesignConfig::default();
+    let config = DesignConfig {
+        internal_model: first_oscillatory_mode(&generator, defaults.ts)?,
+        ..defaults
+    };
+    let design = RepetitiveDesign::new(plant, &generator, &config)?;
+    Ok(Designed { generator, design })
+}

@@ -1,0 +1,50 @@
+//! `avc paper`: the paper's study end to end on the embedded default, with a progress bar per stage.
+
+use super::CmdResult;
+use avc_analysis::paper::{run_paper, PaperOptions};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+
+/// Reproduce the paper end to end on the virtual rig: measurements -> FRFs and coherence ->
+/// identification (6-state plant, 12-state disturbance model) -> repetitive MPC design -> every
+/// scenario (pulse, chirp, random, saturation) -> evaluation -> figures (PNG + SVG),
+/// `summary.md`, `summary.json` (deterministic) and `timing.json` (wall clock).
+///
+/// Example: `avc paper -o reports/paper`
+#[derive(clap::Args)]
+pub struct Args {
+    /// Output directory.
+    #[arg(short, long, default_value = "reports/paper")]
+    out: PathBuf,
+}
+
+pub fn run(a: Args) -> CmdResult {
+    let style = ProgressStyle::with_template("{prefix:>10} [{bar:30}] {pos}/{len} {elapsed}")
+        .map_err(|e| e.to_string())?
+        .progress_chars("=> ");
+    let mut bar: Option<(String, ProgressBar)> = None;
+    let mut progress = |stage: &str, done: usize, total: usize| {
+        if bar.as_ref().is_none_or(|(s, _)| s != stage) {
+            if let Some((_, b)) = bar.take() {
+                b.finish();
+            }
+            let b = ProgressBar::new(total as u64)
+                .with_style(style.clone())
+                .with_prefix(stage.to_string());
+            bar = Some((stage.to_string(), b));
+        }
+        if let Some((_, b)) = &bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        }
+    };
+    let run = run_paper(&a.out, &PaperOptions::default(), &mut progress)?;
+    if let Some((_, b)) = bar.take() {
+        b.finish();
+    }
+    for t in &run.times {
+        println!("{:>10}: {:.2} s", t.stage, t.seconds);
+    }
+    println!("wrote {} files to {}", run.files.len(), a.out.display());
+    Ok(())
+}
