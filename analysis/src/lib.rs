@@ -7,8 +7,11 @@
 //! - [`evaluate`]: attenuation per mode, RMS ratios, saturation, observer error;
 //! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font);
 //! - [`paper`]: the whole study of the paper in one call (`avc paper`).
+//! - [`experiments`]: the paper's scenarios and baselines on the virtual rig -> runs;
+//! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font).
 
 pub mod evaluate;
+pub mod experiments;
 pub mod figures;
 pub mod paper;
 pub mod rig;
