@@ -27,6 +27,7 @@ enum Command {
     Rig(cmd::rig::Args),
     Analyze(cmd::analyze::Args),
     Paper(cmd::paper::Args),
+    Report(cmd::report::Args),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +42,7 @@ fn main() -> ExitCode {
         Command::Rig(a) => cmd::rig::run(a),
         Command::Analyze(a) => cmd::analyze::run(a),
         Command::Paper(a) => cmd::paper::run(a),
+        Command::Report(a) => cmd::report::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

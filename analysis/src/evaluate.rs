@@ -420,6 +420,68 @@ fn coherence_summary(est: &FrfEstimate) -> Result<CoherenceSummary, EvalError> {
     })
 }
 
+/// The Welch plan of the closed-loop FRFs: Hann, overlap 2/3, constant detrend, segment length
+/// `settings.nperseg` or [`auto_nperseg`] of the shortest record (`shortest` samples).
+pub fn welch_plan(shortest: usize, settings: &AnalyzeSettings) -> Result<WelchConfig, EvalError> {
+    let nperseg = match settings.nperseg {
+        Some(n) => n,
+        None => auto_nperseg(shortest).ok_or_else(|| {
+            EvalError::Empty(format!(
+                "runs of {shortest} samples are too short for {MIN_AVERAGES} Welch averages"
+            ))
+        })?,
+    };
+    Ok(WelchConfig {
+        nperseg,
+        overlap: Overlap::Fraction(2.0 / 3.0),
+        window: Window::Hann,
+        detrend: Detrend::Constant,
+    })
+}
+
+/// Welch FRF of every run from `excitation` to `responses` with `estimator`, in run order.
+fn run_frfs(
+    set: &RunSet,
+    config: &WelchConfig,
+    excitation: &str,
+    responses: &[&str],
+    estimator: Estimator,
+) -> Result<Vec<FrfEstimate>, EvalError> {
+    set.runs
+        .iter()
+        .map(|(c, rec)| {
+            estimate_frf(rec, &[excitation], responses, config, estimator, None, None).map_err(
+                |source| EvalError::Spectral {
+                    controller: c.clone(),
+                    source,
+                },
+            )
+        })
+        .collect()
+}
+
+/// The closed-loop FRF disturbance -> output of every run (H1: the disturbance is the clean
+/// excitation, the output carries the noise), in run order.
+pub fn closed_loop_frfs(set: &RunSet, config: &WelchConfig) -> Result<Vec<FrfEstimate>, EvalError> {
+    let m = &set.manifest;
+    run_frfs(
+        set,
+        config,
+        &m.disturbance,
+        &[m.output.as_str()],
+        Estimator::H1,
+    )
+}
+
+/// The controller's FRF output -> actuators of every run (H2: the measured output that drives
+/// the controller carries the sensor noise, the commands are computed from it), in run order;
+/// the open run, which commands nothing, gives no usable response (NaN or zero).
+pub fn controller_frfs(set: &RunSet, config: &WelchConfig) -> Result<Vec<FrfEstimate>, EvalError> {
+    let m = &set.manifest;
+    let act: Vec<&str> = m.actuators.iter().map(String::as_str).collect();
+    run_frfs(set, config, &m.output, &act, Estimator::H2)
+}
+
 /// Evaluate every run of `set` (paper Section 4): output RMS, actuator saturation, observer error,
 /// closed-loop FRF disturbance -> output with coherence and, against the `open` run when the set
 /// has one, the RMS ratio, the attenuation per mode, the band RMS ratio and the amplifying bands.
@@ -433,39 +495,8 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
         _ => return Err(EvalError::Empty("the run set has no runs".into())),
     };
     let fs = first.fs_hz();
-    let nperseg = match settings.nperseg {
-        Some(n) => n,
-        None => auto_nperseg(shortest).ok_or_else(|| {
-            EvalError::Empty(format!(
-                "runs of {shortest} samples are too short for {MIN_AVERAGES} Welch averages"
-            ))
-        })?,
-    };
-    let config = WelchConfig {
-        nperseg,
-        overlap: Overlap::Fraction(2.0 / 3.0),
-        window: Window::Hann,
-        detrend: Detrend::Constant,
-    };
-    let frfs = set
-        .runs
-        .iter()
-        .map(|(c, rec)| {
-            estimate_frf(
-                rec,
-                &[m.disturbance.as_str()],
-                &[m.output.as_str()],
-                &config,
-                Estimator::H1,
-                None,
-                None,
-            )
-            .map_err(|source| EvalError::Spectral {
-                controller: c.clone(),
-                source,
-            })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let config = welch_plan(shortest, settings)?;
+    let frfs = closed_loop_frfs(set, &config)?;
     let open = set
         .runs
         .iter()
@@ -548,7 +579,7 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
         output: m.output.clone(),
         u_max: m.u_max,
         fs_hz: fs,
-        nperseg,
+        nperseg: config.nperseg,
         noverlap: frfs[0].noverlap,
         df_hz: frfs[0].df_hz,
         averages: frfs.iter().map(|e| e.averages).min().unwrap_or(0),

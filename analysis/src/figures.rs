@@ -1065,13 +1065,12 @@ pub fn frf_figure(
             10.0 * (hi / 10.0 + 0.3).ceil(),
         );
         let (plo, phi) = data_extent(&ph, false).unwrap_or((-180.0, 180.0));
-        ph.y.step = Some(if phi - plo > 1000.0 {
-            360.0
-        } else if phi - plo > 400.0 {
-            180.0
-        } else {
-            90.0
-        });
+        // 90 deg times a power of two, at most 8 steps over the range
+        let mut step = 90.0;
+        while (phi - plo) / step > 8.0 {
+            step *= 2.0;
+        }
+        ph.y.step = Some(step);
         mags.push(mag);
         phases.push(ph);
     }

@@ -8,6 +8,7 @@ pub mod frf;
 pub mod identify;
 pub mod inspect;
 pub mod paper;
+pub mod report;
 pub mod rig;
 
 /// Every subcommand returns this; `main` prints the error on one line and exits 2.

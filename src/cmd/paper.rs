@@ -42,9 +42,11 @@ pub fn run(a: Args) -> CmdResult {
     if let Some((_, b)) = bar.take() {
         b.finish();
     }
-    for t in &run.times {
+    let total: f64 = run.timing.stages.iter().map(|t| t.seconds).sum();
+    for t in &run.timing.stages {
         println!("{:>10}: {:.2} s", t.stage, t.seconds);
     }
+    println!("{:>10}: {total:.2} s", "total");
     println!("wrote {} files to {}", run.files.len(), a.out.display());
     Ok(())
 }

@@ -228,7 +228,9 @@ impl ExperimentContext {
         let first = modes_hz.first().copied().unwrap_or(16.0);
         let cancelling_force_n = cancelling_force(&plant, &setup.actuators, u_max, &[first])?;
         let (f0, f1) = Scenario::Saturation.band_hz(1.0 / ts);
-        let band: Vec<f64> = (0..=190).map(|k| f0 + (f1 - f0) * k as f64 / 190.0).collect();
+        let band: Vec<f64> = (0..=190)
+            .map(|k| f0 + (f1 - f0) * k as f64 / 190.0)
+            .collect();
         let saturation_force_n =
             SATURATION_OVERLOAD * cancelling_force(&plant, &setup.actuators, u_max, &band)?;
         let mut ctx = ExperimentContext {
@@ -352,7 +354,8 @@ impl ExperimentContext {
         let settings = LqgSettings {
             output_weight: Mat::<f64>::identity(p, p) * faer::Scale(q),
             input_weight: Mat::<f64>::identity(m, m),
-            process_noise: Mat::<f64>::identity(r, r) * faer::Scale(self.saturation_force_n.powi(2)),
+            process_noise: Mat::<f64>::identity(r, r)
+                * faer::Scale(self.saturation_force_n.powi(2)),
             measurement_noise: Mat::<f64>::identity(p, p) * faer::Scale(rn),
             u_max: vec![self.setup.u_max / self.command_scale; m],
             form: Default::default(),

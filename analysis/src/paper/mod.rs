@@ -4,6 +4,7 @@
 //!
 //! - [`stages`]: measure, identify, design;
 //! - [`model_figures`]: Figs. 3–5, the singular values, the pole map;
+//! - [`figure_set`]: which figure shows what, under which file name;
 //! - [`scenario_figures`]: the figures of one scenario's runs (also `avc report`);
 //! - [`summary`]: `summary.json` (deterministic) and `summary.md`, the paper's claims decided by
 //!   computed comparisons, and `timing.json` (wall clock, the only non-deterministic output).
@@ -13,21 +14,40 @@
 //! timing section of `summary.md`) is the same, byte for byte, on every run: fixed seeds, no
 //! timestamps, ordered collections only.
 
+pub mod figure_set;
 pub mod model_figures;
 pub mod scenario_figures;
 pub mod stages;
 pub mod summary;
 
-use crate::figures::{Figure, FigureError};
+use crate::evaluate::{
+    closed_loop_frfs, controller_frfs, evaluate_runs, welch_plan, AnalyzeSettings, EvalError,
+    Results,
+};
+use crate::experiments::{
+    run_scenario, BaselineSettings, ControllerKind, ExperimentContext, ExperimentError, Scenario,
+};
+use crate::figures::FigureError;
+use crate::runs::RunSet;
 use avc_ident::fsio::WriteError;
+use avc_ident::spectral::FrfEstimate;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+pub use summary::{LoopStepTime, StageTime, Timing};
 
 /// Why the study failed.
 #[derive(Debug, thiserror::Error)]
 pub enum PaperError {
     #[error(transparent)]
     Stage(#[from] stages::StageError),
+    #[error("experiments: {0}")]
+    Experiment(#[from] ExperimentError),
+    #[error("evaluation of `{scenario}`: {source}")]
+    Eval {
+        scenario: &'static str,
+        #[source]
+        source: EvalError,
+    },
     #[error("figure `{stem}`: {source}")]
     Figure {
         stem: &'static str,
@@ -57,41 +77,49 @@ impl Default for PaperOptions {
     }
 }
 
-/// Wall time of one stage.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct StageTime {
-    pub stage: String,
-    pub seconds: f64,
-}
-
-/// The stages in order, each with its number of steps (the progress callback's `total`).
-pub const STAGES: [&str; 4] = ["measure", "identify", "design", "figures"];
-
 /// Progress callback: `(stage, done, total)`.
 pub type Progress<'a> = &'a mut dyn FnMut(&str, usize, usize);
 
-/// The result of [`run_paper`]: the files written and the stage times.
+/// The result of [`run_paper`]: the files written and the measured times.
 #[derive(Clone, Debug)]
 pub struct PaperRun {
     pub files: Vec<PathBuf>,
-    pub times: Vec<StageTime>,
+    pub timing: Timing,
+}
+
+/// One scenario's runs and what was computed from them.
+pub struct ScenarioOutcome {
+    pub scenario: Scenario,
+    pub set: RunSet,
+    pub results: Results,
+    /// Closed-loop FRF disturbance -> output per run ([`closed_loop_frfs`]).
+    pub closed: Vec<FrfEstimate>,
+    /// Controller FRF output -> actuators per run ([`controller_frfs`]).
+    pub controller: Vec<FrfEstimate>,
+}
+
+impl ScenarioOutcome {
+    /// The scenario's outcome in `all`.
+    pub fn find(all: &[ScenarioOutcome], scenario: Scenario) -> Option<&ScenarioOutcome> {
+        all.iter().find(|o| o.scenario == scenario)
+    }
 }
 
 struct Clock {
-    times: Vec<StageTime>,
+    timing: Timing,
     start: Instant,
 }
 
 impl Clock {
     fn new() -> Self {
         Clock {
-            times: Vec::new(),
+            timing: Timing::default(),
             start: Instant::now(),
         }
     }
     fn lap(&mut self, stage: &str) {
         let now = Instant::now();
-        self.times.push(StageTime {
+        self.timing.stages.push(StageTime {
             stage: stage.to_string(),
             seconds: (now - self.start).as_secs_f64(),
         });
@@ -99,21 +127,65 @@ impl Clock {
     }
 }
 
-fn save(
-    fig: Result<Figure, FigureError>,
-    out: &Path,
-    stem: &'static str,
-    files: &mut Vec<PathBuf>,
-) -> Result<(), PaperError> {
-    let f = fig
-        .and_then(|f| f.save(&out.join(stem)))
-        .map_err(|source| PaperError::Figure { stem, source })?;
-    files.push(f.png);
-    files.push(f.svg);
-    Ok(())
+/// The Welch plan of a scenario's closed-loop FRFs: the paper's (0.125 Hz lines) for `random`,
+/// the automatic one ([`crate::evaluate::auto_nperseg`]) for the shorter transient scenarios.
+fn analyze_settings(ctx: &ExperimentContext, scenario: Scenario) -> AnalyzeSettings {
+    AnalyzeSettings {
+        nperseg: (scenario == Scenario::Random).then(|| ctx.welch().nperseg),
+        ..AnalyzeSettings::default()
+    }
 }
 
-/// Run the whole study into `out` (created if needed).
+/// Simulate one scenario with every controller, timing each run, and evaluate it.
+fn run_one(
+    ctx: &ExperimentContext,
+    scenario: Scenario,
+    clock: &mut Clock,
+    progress: &mut dyn FnMut(&str, usize, usize),
+) -> Result<ScenarioOutcome, PaperError> {
+    let name = scenario.name();
+    let kinds = ControllerKind::ALL;
+    let steps = ctx.disturbance(scenario, None)?.len();
+    let mut last = Instant::now();
+    let mut per_run = Vec::with_capacity(kinds.len());
+    progress(name, 0, kinds.len() + 1);
+    let set = run_scenario(ctx, scenario, &kinds, &mut |done, total| {
+        let now = Instant::now();
+        per_run.push((now - last).as_secs_f64());
+        last = now;
+        progress(name, done, total + 1);
+    })?;
+    for (kind, seconds) in kinds.iter().zip(per_run) {
+        clock.timing.loop_steps.push(LoopStepTime {
+            scenario: name.to_string(),
+            controller: kind.name().to_string(),
+            steps,
+            mean_us: 1e6 * seconds / steps.max(1) as f64,
+        });
+    }
+    let eval = |source| PaperError::Eval {
+        scenario: name,
+        source,
+    };
+    let settings = analyze_settings(ctx, scenario);
+    let results = evaluate_runs(&set, &settings).map_err(eval)?;
+    let shortest = set.runs.iter().map(|(_, r)| r.len()).min().unwrap_or(0);
+    let plan = welch_plan(shortest, &settings).map_err(eval)?;
+    let closed = closed_loop_frfs(&set, &plan).map_err(eval)?;
+    let controller = controller_frfs(&set, &plan).map_err(eval)?;
+    progress(name, kinds.len() + 1, kinds.len() + 1);
+    clock.lap(name);
+    Ok(ScenarioOutcome {
+        scenario,
+        set,
+        results,
+        closed,
+        controller,
+    })
+}
+
+/// Run the whole study into `out` (created if needed): the stages of the module documentation,
+/// then `summary.json`, `summary.md` and `timing.json`.
 pub fn run_paper(
     out: &Path,
     options: &PaperOptions,
@@ -124,7 +196,6 @@ pub fn run_paper(
         source,
     })?;
     let mut clock = Clock::new();
-    let mut files = Vec::new();
 
     progress("measure", 0, 1);
     let measured = stages::measure()?;
@@ -139,65 +210,42 @@ pub fn run_paper(
     clock.lap("identify");
 
     progress("design", 0, 1);
-    let designed = stages::design(&plant.model, &dist.model)?;
+    let designed = stages::design(&measured.config, &plant.model, &dist.model)?;
     progress("design", 1, 1);
     clock.lap("design");
 
+    progress("baselines", 0, 1);
+    let ctx = ExperimentContext::new(
+        &measured.config,
+        &designed.design,
+        &BaselineSettings::default(),
+    )?;
+    progress("baselines", 1, 1);
+    clock.lap("baselines");
+
+    let outcomes = Scenario::ALL
+        .iter()
+        .map(|&s| run_one(&ctx, s, &mut clock, progress))
+        .collect::<Result<Vec<_>, _>>()?;
+
+    let mut files = Vec::new();
     if options.figures {
-        let total = 6;
-        progress("figures", 0, total);
-        let figs: [(&'static str, Result<Figure, FigureError>); 6] = [
-            (
-                "fig03_plant_frf",
-                model_figures::model_frf_figure(
-                    "Fig. 3: plant FRF, measured vs identified (6 states)",
-                    &plant,
-                ),
-            ),
-            (
-                "fig04_disturbance_frf",
-                model_figures::model_frf_figure(
-                    "Fig. 4: disturbance path, measured vs identified (12 states)",
-                    &dist,
-                ),
-            ),
-            (
-                "fig05_disturbance_coherence",
-                model_figures::measurement_coherence_figure(
-                    "Fig. 5: coherence of the disturbance-path measurement",
-                    &dist,
-                ),
-            ),
-            (
-                "order_plant_singular_values",
-                model_figures::order_figure(
-                    "Plant: singular values of the subspace step (order 6)",
-                    &plant,
-                ),
-            ),
-            (
-                "order_disturbance_singular_values",
-                model_figures::order_figure(
-                    "Disturbance path: singular values of the subspace step (order 12)",
-                    &dist,
-                ),
-            ),
-            (
-                "poles_mpc_vs_lqr",
-                model_figures::pole_figure(
-                    "Closed-loop poles: Laguerre MPC vs gamma-LQR",
-                    &designed,
-                ),
-            ),
-        ];
-        for (i, (stem, fig)) in figs.into_iter().enumerate() {
-            save(fig, out, stem, &mut files)?;
-            progress("figures", i + 1, total);
-        }
+        let study = figure_set::Study {
+            plant: &plant,
+            dist: &dist,
+            designed: &designed,
+            outcomes: &outcomes,
+        };
+        figure_set::write_all(&study, out, &mut files, progress)?;
         clock.lap("figures");
     }
-    Ok(PaperRun {
-        files,
-        times: clock.times,
-    })
+
+    progress("summary", 0, 1);
+    let summary = summary::Summary::new(&measured, &plant, &dist, &designed, &ctx, &outcomes);
+    files.extend(summary::write(&summary, &clock.timing, out)?);
+    progress("summary", 1, 1);
+    clock.lap("summary");
+    let timing = clock.timing;
+    files.push(summary::write_timing(&timing, out)?);
+    Ok(PaperRun { files, timing })
 }

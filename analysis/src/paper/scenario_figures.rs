@@ -1,1 +1,521 @@
-//! The figures of one scenario (placeholder).
+//! The figures of one scenario's runs ([`RunSet`]), for `avc paper` and `avc report`: time
+//! responses, control efforts, observer output error, disturbance estimation error, closed-loop
+//! FRF and coherence, controller FRF.
+//!
+//! Each controller keeps one colour in every figure ([`controller_style`]); the time figures
+//! show the window `[t0, t1]` given (the whole record when `None`), the frequency figures the
+//! lines from [`FMIN_HZ`] to the `fmax_hz` given (logarithmic axis; above the excited band an
+//! estimate is noise). Channels the runs do not have, or hold only NaN
+//! (a controller without an observer), are left out of a figure.
+
+use crate::evaluate::OBSERVER_ERROR_CHANNEL;
+use crate::figures::{
+    coherence_figure, frf_figure, time_figure, Curve, Dash, Figure, FigureError, FrfCurve,
+    FrfPanel, Scale, Style, TimePanel,
+};
+use crate::runs::RunSet;
+use avc_ident::record::TimeRecord;
+use avc_ident::spectral::FrfEstimate;
+use num_complex::Complex64;
+
+/// Lowest frequency of the FRF figures, Hz.
+pub const FMIN_HZ: f64 = 1.0;
+
+/// The disturbance-estimate channel of an observer-based run (as `avc simulate` records it).
+pub const DISTURBANCE_ESTIMATE_CHANNEL: &str = "d_estimate";
+
+/// Suffix of a command channel: `<actuator>_cmd` (as `avc simulate` records it).
+pub const COMMAND_SUFFIX: &str = "_cmd";
+
+/// The name of a controller in legends: `open loop`, `MPC`, `MPC+DRC`, `PID`, `LQG (clipped)`,
+/// or the run name.
+pub fn controller_label(name: &str) -> String {
+    match name {
+        "open" => "open loop".into(),
+        "mpc" => "MPC".into(),
+        "mpc-drc" => "MPC+DRC".into(),
+        "pid" => "PID".into(),
+        "lqg" => "LQG (clipped)".into(),
+        other => other.into(),
+    }
+}
+
+/// The fixed style of a controller: the palette entry of its place in
+/// `open, mpc, mpc-drc, pid, lqg`, other names after these (`position` in the run set).
+pub fn controller_style(name: &str, position: usize) -> Style {
+    let known = ["open", "mpc", "mpc-drc", "pid", "lqg"];
+    Style::nth(
+        known
+            .iter()
+            .position(|k| *k == name)
+            .unwrap_or(5 + position),
+    )
+}
+
+/// Vertical axis label of a channel: the rig's units for its channel names, the bare name
+/// otherwise.
+fn unit_label(channel: &str, what: &str) -> String {
+    match channel {
+        "ldv" => format!("{what} ldv (m/s)"),
+        "shaker" => format!("{what} shaker (N)"),
+        c if c.starts_with("piezo") => format!("{what} {c} (V)"),
+        c => format!("{what} {c}"),
+    }
+}
+
+/// `(time, values)` of a channel inside the window, `None` when absent or all NaN.
+fn windowed(
+    rec: &TimeRecord,
+    channel: &str,
+    window: Option<(f64, f64)>,
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let data = rec.channel(channel).ok()?;
+    let (t, y): (Vec<f64>, Vec<f64>) = (0..rec.len())
+        .map(|k| (rec.t0_s() + k as f64 / rec.fs_hz(), data[k]))
+        .filter(|(t, _)| window.is_none_or(|(a, b)| *t >= a && *t <= b))
+        .unzip();
+    y.iter().any(|v| v.is_finite()).then_some((t, y))
+}
+
+/// The selected runs in the order given, with their labels and styles (unknown names skipped).
+fn selected<'a>(set: &'a RunSet, controllers: &[&str]) -> Vec<(usize, &'a str, &'a TimeRecord)> {
+    controllers
+        .iter()
+        .filter_map(|c| {
+            set.runs
+                .iter()
+                .position(|(n, _)| n == c)
+                .map(|i| (i, set.runs[i].0.as_str(), &set.runs[i].1))
+        })
+        .collect()
+}
+
+/// One signal of several runs against time.
+struct Traces {
+    labels: Vec<String>,
+    styles: Vec<Style>,
+    data: Vec<(Vec<f64>, Vec<f64>)>,
+}
+
+impl Traces {
+    fn collect(
+        set: &RunSet,
+        controllers: &[&str],
+        signal: impl Fn(&TimeRecord) -> Option<(Vec<f64>, Vec<f64>)>,
+    ) -> Self {
+        let mut t = Traces {
+            labels: Vec::new(),
+            styles: Vec::new(),
+            data: Vec::new(),
+        };
+        for (i, name, rec) in selected(set, controllers) {
+            if let Some(d) = signal(rec) {
+                t.labels.push(controller_label(name));
+                t.styles.push(controller_style(name, i));
+                t.data.push(d);
+            }
+        }
+        t
+    }
+
+    fn curves(&self) -> Vec<Curve<'_>> {
+        self.labels
+            .iter()
+            .zip(&self.styles)
+            .zip(&self.data)
+            .map(|((name, style), (x, y))| Curve {
+                name,
+                style: *style,
+                x,
+                y,
+            })
+            .collect()
+    }
+}
+
+/// The measured output of each selected run (paper Figs. 6, 9, 15).
+pub fn response_figure(
+    title: &str,
+    set: &RunSet,
+    controllers: &[&str],
+    window: Option<(f64, f64)>,
+) -> Result<Figure, FigureError> {
+    let out = &set.manifest.output;
+    let traces = Traces::collect(set, controllers, |r| windowed(r, out, window));
+    let label = unit_label(out, "Output");
+    time_figure(
+        title,
+        &[TimePanel {
+            ylabel: &label,
+            curves: traces.curves(),
+            limit: None,
+        }],
+    )
+}
+
+/// One panel per actuator of the channel `channel(actuator)`, with the `+-u_max` limit.
+fn actuator_figure(
+    title: &str,
+    set: &RunSet,
+    controllers: &[&str],
+    window: Option<(f64, f64)>,
+    channel: impl Fn(&str) -> String,
+    what: &str,
+) -> Result<Figure, FigureError> {
+    let m = &set.manifest;
+    let traces: Vec<Traces> = m
+        .actuators
+        .iter()
+        .map(|a| Traces::collect(set, controllers, |r| windowed(r, &channel(a), window)))
+        .collect();
+    let labels: Vec<String> = m.actuators.iter().map(|a| unit_label(a, what)).collect();
+    let limit = format!("±{} V limit", m.u_max);
+    let panels: Vec<TimePanel> = traces
+        .iter()
+        .zip(&labels)
+        .map(|(t, l)| TimePanel {
+            ylabel: l,
+            curves: t.curves(),
+            limit: Some((m.u_max, &limit)),
+        })
+        .collect();
+    time_figure(title, &panels)
+}
+
+/// The voltage applied to each actuator (one panel each) with the `+-u_max` limit (paper
+/// Figs. 7, 10, 16).
+pub fn efforts_figure(
+    title: &str,
+    set: &RunSet,
+    controllers: &[&str],
+    window: Option<(f64, f64)>,
+) -> Result<Figure, FigureError> {
+    actuator_figure(title, set, controllers, window, str::to_string, "Voltage")
+}
+
+/// The controllers' commands `<actuator>_cmd` before the amplifier limit (one panel per
+/// actuator): a constrained controller stays inside the limit, a clipped one does not.
+pub fn commands_figure(
+    title: &str,
+    set: &RunSet,
+    controllers: &[&str],
+    window: Option<(f64, f64)>,
+) -> Result<Figure, FigureError> {
+    actuator_figure(
+        title,
+        set,
+        controllers,
+        window,
+        |a| format!("{a}{COMMAND_SUFFIX}"),
+        "Command",
+    )
+}
+
+/// The observer output error `y - C x_hat` of the observer-based runs (paper Fig. 8).
+pub fn observer_error_figure(
+    title: &str,
+    set: &RunSet,
+    controllers: &[&str],
+    window: Option<(f64, f64)>,
+) -> Result<Figure, FigureError> {
+    let traces = Traces::collect(set, controllers, |r| {
+        windowed(r, OBSERVER_ERROR_CHANNEL, window)
+    });
+    let label = unit_label(&set.manifest.output, "Observer error");
+    time_figure(
+        title,
+        &[TimePanel {
+            ylabel: &label,
+            curves: traces.curves(),
+            limit: None,
+        }],
+    )
+}
+
+/// The disturbance estimation error `d - d_hat` of the runs with a disturbance estimate
+/// (paper Fig. 11).
+pub fn estimation_error_figure(
+    title: &str,
+    set: &RunSet,
+    controllers: &[&str],
+    window: Option<(f64, f64)>,
+) -> Result<Figure, FigureError> {
+    let d = &set.manifest.disturbance;
+    let traces = Traces::collect(set, controllers, |r| {
+        let (t, dhat) = windowed(r, DISTURBANCE_ESTIMATE_CHANNEL, window)?;
+        let (_, dist) = windowed(r, d, window)?;
+        Some((t, dist.iter().zip(&dhat).map(|(a, b)| a - b).collect()))
+    });
+    let label = unit_label(d, "Estimation error");
+    time_figure(
+        title,
+        &[TimePanel {
+            ylabel: &label,
+            curves: traces.curves(),
+            limit: None,
+        }],
+    )
+}
+
+/// Responses of one channel pair of several estimates, from [`FMIN_HZ`] on.
+struct Responses {
+    labels: Vec<String>,
+    styles: Vec<Style>,
+    freqs: Vec<Vec<f64>>,
+    h: Vec<Vec<Complex64>>,
+    coh: Vec<Vec<f64>>,
+}
+
+impl Responses {
+    fn collect(
+        set: &RunSet,
+        estimates: &[FrfEstimate],
+        controllers: &[&str],
+        output: usize,
+        fmax_hz: f64,
+    ) -> Self {
+        let mut r = Responses {
+            labels: Vec::new(),
+            styles: Vec::new(),
+            freqs: Vec::new(),
+            h: Vec::new(),
+            coh: Vec::new(),
+        };
+        for (i, name, _) in selected(set, controllers) {
+            let Some(est) = estimates.get(i) else {
+                continue;
+            };
+            let f = est.frf.freqs_hz();
+            let keep: Vec<usize> = (0..f.len())
+                .filter(|&k| f[k] >= FMIN_HZ && f[k] <= fmax_hz)
+                .collect();
+            r.labels.push(controller_label(name));
+            r.styles.push(Style {
+                dash: Dash::Solid,
+                ..controller_style(name, i)
+            });
+            r.freqs.push(keep.iter().map(|&k| f[k]).collect());
+            r.h.push(keep.iter().map(|&k| est.frf.h()[k][(output, 0)]).collect());
+            r.coh.push(
+                keep.iter()
+                    .map(|&k| est.multiple_coherence[output][k])
+                    .collect(),
+            );
+        }
+        r
+    }
+
+    fn frf_curves(&self) -> Vec<FrfCurve<'_>> {
+        (0..self.labels.len())
+            .map(|i| FrfCurve {
+                name: &self.labels[i],
+                style: self.styles[i],
+                freq_hz: &self.freqs[i],
+                response: &self.h[i],
+            })
+            .collect()
+    }
+}
+
+/// Closed-loop FRF disturbance -> output magnitude and phase of each selected run (paper
+/// Fig. 12); `closed` from [`crate::evaluate::closed_loop_frfs`].
+pub fn closed_loop_frf_figure(
+    title: &str,
+    set: &RunSet,
+    closed: &[FrfEstimate],
+    controllers: &[&str],
+    fmax_hz: f64,
+) -> Result<Figure, FigureError> {
+    let m = &set.manifest;
+    let r = Responses::collect(set, closed, controllers, 0, fmax_hz);
+    let panel_title = format!("{} / {}", m.output, m.disturbance);
+    let ylabel = format!("Magnitude (dB re 1 {} per {})", "m/s", "N");
+    frf_figure(
+        title,
+        if m.output == "ldv" && m.disturbance == "shaker" {
+            &ylabel
+        } else {
+            "Magnitude (dB)"
+        },
+        &[FrfPanel {
+            title: &panel_title,
+            curves: r.frf_curves(),
+        }],
+    )
+}
+
+/// Coherence of the closed-loop FRF estimates (paper Fig. 13).
+pub fn closed_loop_coherence_figure(
+    title: &str,
+    set: &RunSet,
+    closed: &[FrfEstimate],
+    controllers: &[&str],
+    fmax_hz: f64,
+) -> Result<Figure, FigureError> {
+    let r = Responses::collect(set, closed, controllers, 0, fmax_hz);
+    let curves: Vec<Curve> = (0..r.labels.len())
+        .map(|i| Curve {
+            name: &r.labels[i],
+            style: Style {
+                width: 1,
+                ..r.styles[i]
+            },
+            x: &r.freqs[i],
+            y: &r.coh[i],
+        })
+        .collect();
+    coherence_figure(title, &curves, Scale::Log)
+}
+
+/// The controllers' FRF output -> each actuator (one column per actuator, paper Fig. 14);
+/// `controller` from [`crate::evaluate::controller_frfs`].
+pub fn controller_frf_figure(
+    title: &str,
+    set: &RunSet,
+    controller: &[FrfEstimate],
+    controllers: &[&str],
+    fmax_hz: f64,
+) -> Result<Figure, FigureError> {
+    let m = &set.manifest;
+    let per_actuator: Vec<Responses> = (0..m.actuators.len())
+        .map(|j| Responses::collect(set, controller, controllers, j, fmax_hz))
+        .collect();
+    let titles: Vec<String> = m
+        .actuators
+        .iter()
+        .map(|a| format!("{a} / {}", m.output))
+        .collect();
+    let panels: Vec<FrfPanel> = per_actuator
+        .iter()
+        .zip(&titles)
+        .map(|(r, t)| FrfPanel {
+            title: t,
+            curves: r.frf_curves(),
+        })
+        .collect();
+    let ylabel = if m.output == "ldv" {
+        "Magnitude (dB re 1 V per m/s)"
+    } else {
+        "Magnitude (dB)"
+    };
+    frf_figure(title, ylabel, &panels)
+}
+
+/// Why `avc report` cannot draw a runs directory.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error(transparent)]
+    Eval(#[from] crate::evaluate::EvalError),
+    #[error("figure `{stem}`: {source}")]
+    Figure {
+        stem: &'static str,
+        #[source]
+        source: FigureError,
+    },
+}
+
+/// Whether any run of `set` has a finite sample in `channel`.
+fn has_channel(set: &RunSet, channel: &str) -> bool {
+    set.runs.iter().any(|(_, r)| {
+        r.channel(channel)
+            .is_ok_and(|c| c.iter().any(|v| v.is_finite()))
+    })
+}
+
+/// The figures of `avc report` for a runs directory, written into `out` as `<stem>.png/.svg`:
+/// `response`, `efforts`, `commands` (when the runs hold `<actuator>_cmd`), `observer_error`
+/// and `estimation_error` (when some run has `output_error` / `d_estimate`),
+/// `closed_loop_frf`, `closed_loop_coherence` and, when some run is not `open`,
+/// `controller_frf`. Time figures show `window` (the whole record when `None`); the FRFs use
+/// the Welch plan of [`crate::evaluate::welch_plan`] with `settings`, up to `fmax_hz`. Returns
+/// the files written.
+pub fn write_report(
+    set: &RunSet,
+    settings: &crate::evaluate::AnalyzeSettings,
+    window: Option<(f64, f64)>,
+    fmax_hz: f64,
+    out: &std::path::Path,
+) -> Result<Vec<std::path::PathBuf>, ReportError> {
+    use crate::evaluate::{closed_loop_frfs, controller_frfs, welch_plan};
+    let m = &set.manifest;
+    let shortest = set.runs.iter().map(|(_, r)| r.len()).min().unwrap_or(0);
+    let plan = welch_plan(shortest, settings)?;
+    let closed = closed_loop_frfs(set, &plan)?;
+    let names: Vec<&str> = set.runs.iter().map(|(n, _)| n.as_str()).collect();
+    let controlled: Vec<&str> = names.iter().copied().filter(|n| *n != "open").collect();
+    let what = format!("{}: ", m.scenario);
+    let title = |s: &str| format!("{what}{s}");
+    let mut figs: Vec<(&'static str, Result<Figure, FigureError>)> = vec![
+        (
+            "response",
+            response_figure(&title("output"), set, &names, window),
+        ),
+        (
+            "efforts",
+            efforts_figure(&title("applied actuator voltage"), set, &controlled, window),
+        ),
+    ];
+    let first_cmd = m
+        .actuators
+        .first()
+        .map(|a| format!("{a}{COMMAND_SUFFIX}"))
+        .unwrap_or_default();
+    if has_channel(set, &first_cmd) {
+        figs.push((
+            "commands",
+            commands_figure(
+                &title("commands before the limit"),
+                set,
+                &controlled,
+                window,
+            ),
+        ));
+    }
+    if has_channel(set, OBSERVER_ERROR_CHANNEL) {
+        figs.push((
+            "observer_error",
+            observer_error_figure(&title("observer output error"), set, &controlled, window),
+        ));
+    }
+    if has_channel(set, DISTURBANCE_ESTIMATE_CHANNEL) {
+        figs.push((
+            "estimation_error",
+            estimation_error_figure(
+                &title("disturbance estimation error"),
+                set,
+                &controlled,
+                window,
+            ),
+        ));
+    }
+    figs.push((
+        "closed_loop_frf",
+        closed_loop_frf_figure(&title("closed-loop FRF"), set, &closed, &names, fmax_hz),
+    ));
+    figs.push((
+        "closed_loop_coherence",
+        closed_loop_coherence_figure(&title("coherence"), set, &closed, &names, fmax_hz),
+    ));
+    if !controlled.is_empty() {
+        let ctl = controller_frfs(set, &plan)?;
+        figs.push((
+            "controller_frf",
+            controller_frf_figure(
+                &title("controller FRF (H2)"),
+                set,
+                &ctl,
+                &controlled,
+                fmax_hz,
+            ),
+        ));
+    }
+    let mut files = Vec::new();
+    for (stem, fig) in figs {
+        let saved = fig
+            .and_then(|f| f.save(&out.join(stem)))
+            .map_err(|source| ReportError::Figure { stem, source })?;
+        files.push(saved.png);
+        files.push(saved.svg);
+    }
+    Ok(files)
+}

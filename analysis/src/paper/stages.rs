@@ -10,7 +10,8 @@
 //!    1–800 Hz, whose A is the generator S of eq. (2) ([`disturbance_generator`]). Lines below
 //!    1 Hz are left out: the piezo patches have no static path to the velocity (0.125 Hz is
 //!    noise), and the same band is plotted in the figures.
-//! 3. **Design** ([`design`]): [`RepetitiveDesign`] with the paper's defaults and the internal
+//! 3. **Design** ([`design`]): [`RepetitiveDesign`] with the paper's defaults (the constraint
+//!    in DAQ volts) and the internal
 //!    model of the lowest oscillatory mode of the identified S ([`first_oscillatory_mode`]; the
 //!    paper's `osc103.86`, 16.53 Hz, is the first mode of its own S).
 
@@ -195,18 +196,27 @@ pub struct Designed {
     pub design: RepetitiveDesign,
 }
 
-/// The repetitive MPC (+ DRC) of the identified plant and disturbance path (module docs).
-pub fn design(plant: &StateSpace, disturbance_path: &StateSpace) -> Result<Designed, StageError> {
+/// The repetitive MPC (+ DRC) of the identified plant and disturbance path (module docs). The
+/// identified plant's patch inputs are DAQ volts (the FRF's reference, the amplifier gain
+/// inside, which is also the scale of the paper's Appendix A plant: the rig's calibration
+/// matched its gains so), so the paper's +-200 V at the patches is a first-move constraint of
+/// `limit / gain` = +-2 V on the design's input.
+pub fn design(
+    rig: &RigConfig,
+    plant: &StateSpace,
+    disturbance_path: &StateSpace,
+) -> Result<Designed, StageError> {
     let generator =
         disturbance_generator(disturbance_path).map_err(|source| StageError::Model {
             which: "disturbance generator",
             source,
         })?;
     let defaults = DesignConfig::default();
-    let config = DesignConfig {
+    let mut config = DesignConfig {
         internal_model: first_oscillatory_mode(&generator, defaults.ts)?,
         ..defaults
     };
+    config.constraints.umax = vec![rig.amplifier.limit_v / rig.amplifier.gain];
     let design = RepetitiveDesign::new(plant, &generator, &config)?;
     Ok(Designed { generator, design })
 }
