@@ -68,7 +68,7 @@ fn runs_dir(name: &str) -> PathBuf {
             description: None,
         },
         runs: vec![
-            ("open".into(), rec(open, vec![0.0; n], vec![f64::NAN; n])),
+            ("open".into(), rec(open, vec![0.0; n], vec![0.0; n])),
             ("mpc".into(), rec(controlled, u, err)),
         ],
     };

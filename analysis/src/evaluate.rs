@@ -439,47 +439,62 @@ pub fn welch_plan(shortest: usize, settings: &AnalyzeSettings) -> Result<WelchCo
     })
 }
 
-/// Welch FRF of every run from `excitation` to `responses` with `estimator`, in run order.
-fn run_frfs(
-    set: &RunSet,
+/// Welch FRF of one run from `excitation` to `responses` with `estimator`, lines `>= fmin_hz`.
+fn run_frf(
+    controller: &str,
+    rec: &TimeRecord,
     config: &WelchConfig,
-    excitation: &str,
-    responses: &[&str],
+    (excitation, responses): (&str, &[&str]),
     estimator: Estimator,
-) -> Result<Vec<FrfEstimate>, EvalError> {
-    set.runs
-        .iter()
-        .map(|(c, rec)| {
-            estimate_frf(rec, &[excitation], responses, config, estimator, None, None).map_err(
-                |source| EvalError::Spectral {
-                    controller: c.clone(),
-                    source,
-                },
-            )
-        })
-        .collect()
+    fmin_hz: Option<f64>,
+) -> Result<FrfEstimate, EvalError> {
+    estimate_frf(
+        rec,
+        &[excitation],
+        responses,
+        config,
+        estimator,
+        fmin_hz,
+        None,
+    )
+    .map_err(|source| EvalError::Spectral {
+        controller: controller.to_string(),
+        source,
+    })
 }
 
 /// The closed-loop FRF disturbance -> output of every run (H1: the disturbance is the clean
 /// excitation, the output carries the noise), in run order.
 pub fn closed_loop_frfs(set: &RunSet, config: &WelchConfig) -> Result<Vec<FrfEstimate>, EvalError> {
     let m = &set.manifest;
-    run_frfs(
-        set,
-        config,
-        &m.disturbance,
-        &[m.output.as_str()],
-        Estimator::H1,
-    )
+    let io = (m.disturbance.as_str(), &[m.output.as_str()][..]);
+    set.runs
+        .iter()
+        .map(|(c, rec)| run_frf(c, rec, config, io, Estimator::H1, None))
+        .collect()
 }
 
-/// The controller's FRF output -> actuators of every run (H2: the measured output that drives
-/// the controller carries the sensor noise, the commands are computed from it), in run order;
-/// the open run, which commands nothing, gives no usable response (NaN or zero).
-pub fn controller_frfs(set: &RunSet, config: &WelchConfig) -> Result<Vec<FrfEstimate>, EvalError> {
+/// The controller's FRF output -> actuators of every run but the open one (`None`: it commands
+/// nothing), in run order: H2, because the measured output that drives the controller carries
+/// the sensor noise and the commands are computed from it. DC is left out (the constant
+/// detrend empties it).
+pub fn controller_frfs(
+    set: &RunSet,
+    config: &WelchConfig,
+) -> Result<Vec<Option<FrfEstimate>>, EvalError> {
     let m = &set.manifest;
     let act: Vec<&str> = m.actuators.iter().map(String::as_str).collect();
-    run_frfs(set, config, &m.output, &act, Estimator::H2)
+    let io = (m.output.as_str(), &act[..]);
+    set.runs
+        .iter()
+        .map(|(c, rec)| {
+            if c == OPEN_LOOP {
+                return Ok(None);
+            }
+            let df = rec.fs_hz() / config.nperseg as f64;
+            run_frf(c, rec, config, io, Estimator::H2, Some(0.5 * df)).map(Some)
+        })
+        .collect()
 }
 
 /// Evaluate every run of `set` (paper Section 4): output RMS, actuator saturation, observer error,

@@ -94,8 +94,8 @@ pub struct ScenarioOutcome {
     pub results: Results,
     /// Closed-loop FRF disturbance -> output per run ([`closed_loop_frfs`]).
     pub closed: Vec<FrfEstimate>,
-    /// Controller FRF output -> actuators per run ([`controller_frfs`]).
-    pub controller: Vec<FrfEstimate>,
+    /// Controller FRF output -> actuators per run ([`controller_frfs`]; `None` for `open`).
+    pub controller: Vec<Option<FrfEstimate>>,
 }
 
 impl ScenarioOutcome {

@@ -257,6 +257,10 @@ pub fn estimation_error_figure(
     )
 }
 
+fn some(estimates: &[FrfEstimate]) -> Vec<Option<&FrfEstimate>> {
+    estimates.iter().map(Some).collect()
+}
+
 /// Responses of one channel pair of several estimates, from [`FMIN_HZ`] on.
 struct Responses {
     labels: Vec<String>,
@@ -269,7 +273,7 @@ struct Responses {
 impl Responses {
     fn collect(
         set: &RunSet,
-        estimates: &[FrfEstimate],
+        estimates: &[Option<&FrfEstimate>],
         controllers: &[&str],
         output: usize,
         fmax_hz: f64,
@@ -282,7 +286,7 @@ impl Responses {
             coh: Vec::new(),
         };
         for (i, name, _) in selected(set, controllers) {
-            let Some(est) = estimates.get(i) else {
+            let Some(Some(est)) = estimates.get(i) else {
                 continue;
             };
             let f = est.frf.freqs_hz();
@@ -327,7 +331,7 @@ pub fn closed_loop_frf_figure(
     fmax_hz: f64,
 ) -> Result<Figure, FigureError> {
     let m = &set.manifest;
-    let r = Responses::collect(set, closed, controllers, 0, fmax_hz);
+    let r = Responses::collect(set, &some(closed), controllers, 0, fmax_hz);
     let panel_title = format!("{} / {}", m.output, m.disturbance);
     let ylabel = format!("Magnitude (dB re 1 {} per {})", "m/s", "N");
     frf_figure(
@@ -352,7 +356,7 @@ pub fn closed_loop_coherence_figure(
     controllers: &[&str],
     fmax_hz: f64,
 ) -> Result<Figure, FigureError> {
-    let r = Responses::collect(set, closed, controllers, 0, fmax_hz);
+    let r = Responses::collect(set, &some(closed), controllers, 0, fmax_hz);
     let curves: Vec<Curve> = (0..r.labels.len())
         .map(|i| Curve {
             name: &r.labels[i],
@@ -372,13 +376,14 @@ pub fn closed_loop_coherence_figure(
 pub fn controller_frf_figure(
     title: &str,
     set: &RunSet,
-    controller: &[FrfEstimate],
+    controller: &[Option<FrfEstimate>],
     controllers: &[&str],
     fmax_hz: f64,
 ) -> Result<Figure, FigureError> {
     let m = &set.manifest;
+    let refs: Vec<Option<&FrfEstimate>> = controller.iter().map(Option::as_ref).collect();
     let per_actuator: Vec<Responses> = (0..m.actuators.len())
-        .map(|j| Responses::collect(set, controller, controllers, j, fmax_hz))
+        .map(|j| Responses::collect(set, &refs, controllers, j, fmax_hz))
         .collect();
     let titles: Vec<String> = m
         .actuators

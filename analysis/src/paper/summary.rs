@@ -37,6 +37,8 @@ pub const ATTENUATED_DB: f64 = 1.0;
 pub const NEARLY_UNDAMPED_DB: f64 = 3.0;
 /// The nominal band of the plant model, Hz.
 pub const NOMINAL_BAND_HZ: (f64, f64) = (1.0, 250.0);
+/// Amplification bands kept per controller in the summary (the worst ones).
+pub const WORST_BANDS: usize = 5;
 /// Spillover is looked for above this frequency, Hz.
 pub const SPILLOVER_ABOVE_HZ: f64 = 400.0;
 
@@ -149,8 +151,13 @@ pub struct ControllerSummary {
     pub max_applied_v: f64,
     /// Largest commanded |u| over the actuators (before the amplifier), V.
     pub max_command_v: f64,
-    /// Bands where the closed loop exceeds the open loop by more than 1 dB: `[start, end, worst dB]`.
+    /// Number of bands where the closed loop exceeds the open loop by more than 1 dB.
+    pub amplification_band_count: usize,
+    /// The [`WORST_BANDS`] worst of them, `[start Hz, end Hz, worst dB]`, by frequency.
     pub amplification_bands: Vec<[f64; 3]>,
+    /// Bands reaching above [`SPILLOVER_ABOVE_HZ`]: how many, and the worst amplification, dB.
+    pub spillover_bands: usize,
+    pub spillover_worst_db: Option<f64>,
 }
 
 /// One scenario.
@@ -332,6 +339,19 @@ fn controller_summary(o: &ScenarioOutcome, i: usize, r: &RunResult) -> Controlle
         .iter()
         .map(|a| format!("{a}{COMMAND_SUFFIX}"))
         .collect();
+    let bands = v.map_or(&[][..], |v| &v.amplification_bands[..]);
+    let spill: Vec<_> = bands
+        .iter()
+        .filter(|b| b.end_hz > SPILLOVER_ABOVE_HZ)
+        .collect();
+    let mut by_worst: Vec<_> = bands.iter().collect();
+    by_worst.sort_by(|a, b| b.worst_db.total_cmp(&a.worst_db));
+    by_worst.truncate(WORST_BANDS);
+    by_worst.sort_by(|a, b| a.start_hz.total_cmp(&b.start_hz));
+    let worst = by_worst
+        .iter()
+        .map(|b| [sig(b.start_hz), sig(b.end_hz), sig(b.worst_db)])
+        .collect();
     ControllerSummary {
         controller: r.controller.clone(),
         output_rms: sig(r.output_rms),
@@ -358,12 +378,10 @@ fn controller_summary(o: &ScenarioOutcome, i: usize, r: &RunResult) -> Controlle
             .map(|a| a.saturation.max_abs)
             .fold(0.0, f64::max)),
         max_command_v: sig(max_abs(o, &r.controller, &commands)),
-        amplification_bands: v.map_or_else(Vec::new, |v| {
-            v.amplification_bands
-                .iter()
-                .map(|b| [sig(b.start_hz), sig(b.end_hz), sig(b.worst_db)])
-                .collect()
-        }),
+        amplification_band_count: bands.len(),
+        amplification_bands: worst,
+        spillover_bands: spill.len(),
+        spillover_worst_db: spill.iter().map(|b| b.worst_db).reduce(f64::max).map(sig),
     }
 }
 
@@ -465,24 +483,15 @@ pub fn claims(scenarios: &[ScenarioSummary], u_max: f64) -> Vec<Claim> {
     out.push(match find(scenarios, "random", "pid") {
         Some(p) if p.attenuation.len() >= 2 => {
             let mode2 = p.attenuation[1].attenuation_db;
-            let above: Vec<&[f64; 3]> = p
-                .amplification_bands
-                .iter()
-                .filter(|b| b[1] > SPILLOVER_ABOVE_HZ)
-                .collect();
-            let worst = above.iter().map(|b| b[2]).fold(f64::NEG_INFINITY, f64::max);
             Claim {
                 claim: c3,
-                reproduced: mode2 < NEARLY_UNDAMPED_DB && !above.is_empty(),
+                reproduced: mode2 < NEARLY_UNDAMPED_DB && p.spillover_bands > 0,
                 evidence: format!(
                     "random: PID mode 2 attenuation {mode2:.1} dB (< {NEARLY_UNDAMPED_DB} needed); \
                      {} amplification band(s) > 1 dB reaching above {SPILLOVER_ABOVE_HZ} Hz{}",
-                    above.len(),
-                    if above.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" (worst {worst:+.1} dB)")
-                    }
+                    p.spillover_bands,
+                    p.spillover_worst_db
+                        .map_or_else(String::new, |w| format!(" (worst {w:+.1} dB)"))
                 ),
             }
         }
