@@ -28,6 +28,7 @@ enum Command {
     Analyze(cmd::analyze::Args),
     Paper(cmd::paper::Args),
     Report(cmd::report::Args),
+    Simulate(cmd::simulate::Args),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +44,7 @@ fn main() -> ExitCode {
         Command::Analyze(a) => cmd::analyze::run(a),
         Command::Paper(a) => cmd::paper::run(a),
         Command::Report(a) => cmd::report::run(a),
+        Command::Simulate(a) => cmd::simulate::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,6 +10,7 @@ pub mod inspect;
 pub mod paper;
 pub mod report;
 pub mod rig;
+pub mod simulate;
 
 /// Every subcommand returns this; `main` prints the error on one line and exits 2.
 pub type CmdResult = Result<(), Box<dyn std::error::Error>>;
