@@ -849,7 +849,15 @@ fn draw_panel<DB: DrawingBackend>(
             let y = (row * LEGEND_ROW_H + LEGEND_ROW_H / 2) as i32;
             let x = *x as i32;
             match s.mark {
-                Mark::Line => draw_path(&top, vec![(x, y), (x + 30, y)], &s.style)?,
+                // at least 3 px, so that the colour of a thin curve reads in the legend
+                Mark::Line => draw_path(
+                    &top,
+                    vec![(x, y), (x + 30, y)],
+                    &Style {
+                        width: s.style.width.max(3),
+                        ..s.style
+                    },
+                )?,
                 Mark::Points(m) | Mark::Stems(m) => {
                     draw_marker(&top, (x + 15, y), m, s.style.shape())?
                 }

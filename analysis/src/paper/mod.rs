@@ -214,13 +214,17 @@ pub fn run_paper(
     progress("design", 1, 1);
     clock.lap("design");
 
-    progress("baselines", 0, 1);
+    progress("baselines", 0, 2);
     let ctx = ExperimentContext::new(
         &measured.config,
         &designed.design,
         &BaselineSettings::default(),
     )?;
-    progress("baselines", 1, 1);
+    // the baselines are tuned on first use: here, so that their time is this stage's
+    ctx.pid()?;
+    progress("baselines", 1, 2);
+    ctx.lqg()?;
+    progress("baselines", 2, 2);
     clock.lap("baselines");
 
     let outcomes = Scenario::ALL
@@ -241,7 +245,7 @@ pub fn run_paper(
     }
 
     progress("summary", 0, 1);
-    let summary = summary::Summary::new(&measured, &plant, &dist, &designed, &ctx, &outcomes);
+    let summary = summary::Summary::new(&measured, &plant, &dist, &designed, &ctx, &outcomes)?;
     files.extend(summary::write(&summary, &clock.timing, out)?);
     progress("summary", 1, 1);
     clock.lap("summary");

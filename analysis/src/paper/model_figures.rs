@@ -25,10 +25,11 @@ const MODEL: Style = Style {
     width: 2,
 };
 
+/// One response per input along the frequency grid.
+type Columns = Vec<Vec<Complex64>>;
+
 /// The measured and the identified response of every input of `m` on the measured grid.
-fn measured_and_model(
-    m: &IdentifiedModel,
-) -> Result<(Vec<Vec<Complex64>>, Vec<Vec<Complex64>>), FigureError> {
+fn measured_and_model(m: &IdentifiedModel) -> Result<(Columns, Columns), FigureError> {
     let f = m.frf.freqs_hz();
     let model = m
         .model

@@ -24,7 +24,7 @@ use super::scenario_figures::COMMAND_SUFFIX;
 use super::stages::{Designed, IdentifiedModel, Measured};
 use super::{PaperError, ScenarioOutcome};
 use crate::evaluate::{band_rms_ratio, RunResult, SAT_TOL};
-use crate::experiments::{ExperimentContext, Scenario};
+use crate::experiments::{ExperimentContext, ExperimentError, Scenario};
 use avc_ident::fsio::write_atomic;
 use avc_ident::subspace::fit::to_db;
 use serde::Serialize;
@@ -283,17 +283,17 @@ fn design_summary(d: &Designed) -> DesignSummary {
     }
 }
 
-fn baseline_summary(ctx: &ExperimentContext) -> BaselineSummary {
-    let lqg = ctx.lqg();
-    BaselineSummary {
-        pid_gains: ctx
-            .pid()
+fn baseline_summary(ctx: &ExperimentContext) -> Result<BaselineSummary, ExperimentError> {
+    let lqg = ctx.lqg()?;
+    let pid = ctx.pid()?;
+    Ok(BaselineSummary {
+        pid_gains: pid
             .settings
             .channels
             .iter()
             .map(|c| [sig(c.kp), sig(c.ki), sig(c.kd)])
             .collect(),
-        pid_cost_ratio: ctx.pid().cost_ratio.map(sig),
+        pid_cost_ratio: pid.cost_ratio.map(sig),
         lqg_output_weight: sig(lqg.output_weight),
         lqg_target_saturation_s: lqg.target_saturation_s.map(sig),
         lqg_saturation_s: lqg.saturation_s.map(sig),
@@ -301,7 +301,7 @@ fn baseline_summary(ctx: &ExperimentContext) -> BaselineSummary {
             .iter()
             .map(|s| (s.name().to_string(), sig(ctx.amplitude(*s))))
             .collect(),
-    }
+    })
 }
 
 /// Largest |x| of the channels `names` of a run (0 when none is present).
@@ -543,7 +543,7 @@ impl Summary {
         designed: &Designed,
         ctx: &ExperimentContext,
         outcomes: &[ScenarioOutcome],
-    ) -> Self {
+    ) -> Result<Self, ExperimentError> {
         let truth: Vec<TruthMode> = measured
             .truth
             .natural_frequencies_hz()
@@ -556,19 +556,19 @@ impl Summary {
             .collect();
         let scenarios: Vec<ScenarioSummary> = outcomes.iter().map(scenario_summary).collect();
         let u_max = ctx.setup().u_max;
-        Summary {
+        Ok(Summary {
             format: "avc-paper-summary-1",
             identification: vec![ident_summary(plant, &truth), ident_summary(dist, &truth)],
             truth_modes: truth,
             design: design_summary(designed),
-            baselines: baseline_summary(ctx),
+            baselines: baseline_summary(ctx)?,
             claims: claims(&scenarios, u_max),
             scenarios,
             figures: FIGURES
                 .iter()
                 .flat_map(|f| [format!("{}.png", f.stem), format!("{}.svg", f.stem)])
                 .collect(),
-        }
+        })
     }
 
     /// The pretty JSON text (fixed field order, trailing newline).
