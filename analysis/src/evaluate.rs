@@ -420,7 +420,7 @@ fn coherence_summary(est: &FrfEstimate) -> Result<CoherenceSummary, EvalError> {
     })
 }
 
-/// The Welch plan of the closed-loop FRFs: Hann, overlap 2/3, constant detrend, segment length
+/// The Welch plan of [`evaluate_runs`]: Hann, overlap 2/3, constant detrend, segment length
 /// `settings.nperseg` or [`auto_nperseg`] of the shortest record (`shortest` samples).
 pub fn welch_plan(shortest: usize, settings: &AnalyzeSettings) -> Result<WelchConfig, EvalError> {
     let nperseg = match settings.nperseg {
@@ -439,64 +439,6 @@ pub fn welch_plan(shortest: usize, settings: &AnalyzeSettings) -> Result<WelchCo
     })
 }
 
-/// Welch FRF of one run from `excitation` to `responses` with `estimator`, lines `>= fmin_hz`.
-fn run_frf(
-    controller: &str,
-    rec: &TimeRecord,
-    config: &WelchConfig,
-    (excitation, responses): (&str, &[&str]),
-    estimator: Estimator,
-    fmin_hz: Option<f64>,
-) -> Result<FrfEstimate, EvalError> {
-    estimate_frf(
-        rec,
-        &[excitation],
-        responses,
-        config,
-        estimator,
-        fmin_hz,
-        None,
-    )
-    .map_err(|source| EvalError::Spectral {
-        controller: controller.to_string(),
-        source,
-    })
-}
-
-/// The closed-loop FRF disturbance -> output of every run (H1: the disturbance is the clean
-/// excitation, the output carries the noise), in run order.
-pub fn closed_loop_frfs(set: &RunSet, config: &WelchConfig) -> Result<Vec<FrfEstimate>, EvalError> {
-    let m = &set.manifest;
-    let io = (m.disturbance.as_str(), &[m.output.as_str()][..]);
-    set.runs
-        .iter()
-        .map(|(c, rec)| run_frf(c, rec, config, io, Estimator::H1, None))
-        .collect()
-}
-
-/// The controller's FRF output -> actuators of every run but the open one (`None`: it commands
-/// nothing), in run order: H2, because the measured output that drives the controller carries
-/// the sensor noise and the commands are computed from it. DC is left out (the constant
-/// detrend empties it).
-pub fn controller_frfs(
-    set: &RunSet,
-    config: &WelchConfig,
-) -> Result<Vec<Option<FrfEstimate>>, EvalError> {
-    let m = &set.manifest;
-    let act: Vec<&str> = m.actuators.iter().map(String::as_str).collect();
-    let io = (m.output.as_str(), &act[..]);
-    set.runs
-        .iter()
-        .map(|(c, rec)| {
-            if c == OPEN_LOOP {
-                return Ok(None);
-            }
-            let df = rec.fs_hz() / config.nperseg as f64;
-            run_frf(c, rec, config, io, Estimator::H2, Some(0.5 * df)).map(Some)
-        })
-        .collect()
-}
-
 /// Evaluate every run of `set` (paper Section 4): output RMS, actuator saturation, observer error,
 /// closed-loop FRF disturbance -> output with coherence and, against the `open` run when the set
 /// has one, the RMS ratio, the attenuation per mode, the band RMS ratio and the amplifying bands.
@@ -511,7 +453,11 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
     };
     let fs = first.fs_hz();
     let config = welch_plan(shortest, settings)?;
-    let frfs = closed_loop_frfs(set, &config)?;
+    let nperseg = config.nperseg;
+    let frfs: Vec<FrfEstimate> = closed_loop_frfs(set, &config)?
+        .into_iter()
+        .map(|(_, e)| e)
+        .collect();
     let open = set
         .runs
         .iter()
@@ -594,13 +540,76 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
         output: m.output.clone(),
         u_max: m.u_max,
         fs_hz: fs,
-        nperseg: config.nperseg,
+        nperseg,
         noverlap: frfs[0].noverlap,
         df_hz: frfs[0].df_hz,
         averages: frfs.iter().map(|e| e.averages).min().unwrap_or(0),
         band_hz,
         runs,
     })
+}
+
+/// The closed-loop FRF disturbance -> output of every run (paper Figs 12–13): Welch H1 with
+/// `config` over the whole band, with the coherence, in manifest order. [`evaluate_runs`] uses
+/// it with Hann, 2/3 overlap and its segment length; the paper's plan is
+/// [`crate::experiments::scenario::paper_random_welch`].
+pub fn closed_loop_frfs(
+    set: &RunSet,
+    config: &WelchConfig,
+) -> Result<Vec<(String, FrfEstimate)>, EvalError> {
+    let m = &set.manifest;
+    set.runs
+        .iter()
+        .map(|(c, rec)| {
+            estimate_frf(
+                rec,
+                &[m.disturbance.as_str()],
+                &[m.output.as_str()],
+                config,
+                Estimator::H1,
+                None,
+                None,
+            )
+            .map(|e| (c.clone(), e))
+            .map_err(|source| EvalError::Spectral {
+                controller: c.clone(),
+                source,
+            })
+        })
+        .collect()
+}
+
+/// The controller's own FRF from the measured output to each actuator voltage (paper Fig 14,
+/// spillover): Welch H2 (`S_uu / S_uy` per actuator: unbiased by noise on the actuator side, which
+/// the actuator input noise is) with `config`,
+/// one per run except [`OPEN_LOOP`], in manifest order. Excitation = the output channel,
+/// responses = the manifest's actuator channels (applied volts), so recorded lab runs work too.
+pub fn controller_frfs(
+    set: &RunSet,
+    config: &WelchConfig,
+) -> Result<Vec<(String, FrfEstimate)>, EvalError> {
+    let m = &set.manifest;
+    let actuators: Vec<&str> = m.actuators.iter().map(String::as_str).collect();
+    set.runs
+        .iter()
+        .filter(|(c, _)| c != OPEN_LOOP)
+        .map(|(c, rec)| {
+            estimate_frf(
+                rec,
+                &[m.output.as_str()],
+                &actuators,
+                config,
+                Estimator::H2,
+                None,
+                None,
+            )
+            .map(|e| (c.clone(), e))
+            .map_err(|source| EvalError::Spectral {
+                controller: c.clone(),
+                source,
+            })
+        })
+        .collect()
 }
 
 /// A channel the manifest names (present when the set came from [`crate::runs::read_runs`]).

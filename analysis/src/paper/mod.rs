@@ -93,9 +93,9 @@ pub struct ScenarioOutcome {
     pub set: RunSet,
     pub results: Results,
     /// Closed-loop FRF disturbance -> output per run ([`closed_loop_frfs`]).
-    pub closed: Vec<FrfEstimate>,
-    /// Controller FRF output -> actuators per run ([`controller_frfs`]; `None` for `open`).
-    pub controller: Vec<Option<FrfEstimate>>,
+    pub closed: Vec<(String, FrfEstimate)>,
+    /// Controller FRF output -> actuators per run but `open` ([`controller_frfs`]).
+    pub controller: Vec<(String, FrfEstimate)>,
 }
 
 impl ScenarioOutcome {

@@ -257,10 +257,6 @@ pub fn estimation_error_figure(
     )
 }
 
-fn some(estimates: &[FrfEstimate]) -> Vec<Option<&FrfEstimate>> {
-    estimates.iter().map(Some).collect()
-}
-
 /// Responses of one channel pair of several estimates, from [`FMIN_HZ`] on.
 struct Responses {
     labels: Vec<String>,
@@ -273,7 +269,7 @@ struct Responses {
 impl Responses {
     fn collect(
         set: &RunSet,
-        estimates: &[Option<&FrfEstimate>],
+        estimates: &[(String, FrfEstimate)],
         controllers: &[&str],
         output: usize,
         fmax_hz: f64,
@@ -286,7 +282,7 @@ impl Responses {
             coh: Vec::new(),
         };
         for (i, name, _) in selected(set, controllers) {
-            let Some(Some(est)) = estimates.get(i) else {
+            let Some((_, est)) = estimates.iter().find(|(n, _)| n == name) else {
                 continue;
             };
             let f = est.frf.freqs_hz();
@@ -326,12 +322,12 @@ impl Responses {
 pub fn closed_loop_frf_figure(
     title: &str,
     set: &RunSet,
-    closed: &[FrfEstimate],
+    closed: &[(String, FrfEstimate)],
     controllers: &[&str],
     fmax_hz: f64,
 ) -> Result<Figure, FigureError> {
     let m = &set.manifest;
-    let r = Responses::collect(set, &some(closed), controllers, 0, fmax_hz);
+    let r = Responses::collect(set, closed, controllers, 0, fmax_hz);
     let panel_title = format!("{} / {}", m.output, m.disturbance);
     let ylabel = format!("Magnitude (dB re 1 {} per {})", "m/s", "N");
     frf_figure(
@@ -352,11 +348,11 @@ pub fn closed_loop_frf_figure(
 pub fn closed_loop_coherence_figure(
     title: &str,
     set: &RunSet,
-    closed: &[FrfEstimate],
+    closed: &[(String, FrfEstimate)],
     controllers: &[&str],
     fmax_hz: f64,
 ) -> Result<Figure, FigureError> {
-    let r = Responses::collect(set, &some(closed), controllers, 0, fmax_hz);
+    let r = Responses::collect(set, closed, controllers, 0, fmax_hz);
     let curves: Vec<Curve> = (0..r.labels.len())
         .map(|i| Curve {
             name: &r.labels[i],
@@ -376,14 +372,13 @@ pub fn closed_loop_coherence_figure(
 pub fn controller_frf_figure(
     title: &str,
     set: &RunSet,
-    controller: &[Option<FrfEstimate>],
+    controller: &[(String, FrfEstimate)],
     controllers: &[&str],
     fmax_hz: f64,
 ) -> Result<Figure, FigureError> {
     let m = &set.manifest;
-    let refs: Vec<Option<&FrfEstimate>> = controller.iter().map(Option::as_ref).collect();
     let per_actuator: Vec<Responses> = (0..m.actuators.len())
-        .map(|j| Responses::collect(set, &refs, controllers, j, fmax_hz))
+        .map(|j| Responses::collect(set, controller, controllers, j, fmax_hz))
         .collect();
     let titles: Vec<String> = m
         .actuators

@@ -315,24 +315,21 @@ fn max_abs(o: &ScenarioOutcome, controller: &str, names: &[String]) -> f64 {
     })
 }
 
-fn controller_summary(o: &ScenarioOutcome, i: usize, r: &RunResult) -> ControllerSummary {
+fn controller_summary(o: &ScenarioOutcome, r: &RunResult) -> ControllerSummary {
     let m = &o.set.manifest;
-    let open = o.set.runs.iter().position(|(c, _)| c == "open");
-    let nominal = open.and_then(|j| {
-        (j != i)
-            .then(|| {
-                band_rms_ratio(
-                    &o.closed[j].frf,
-                    &o.closed[i].frf,
-                    &m.output,
-                    &m.disturbance,
-                    NOMINAL_BAND_HZ.0,
-                    NOMINAL_BAND_HZ.1,
-                )
-                .ok()
-            })
-            .flatten()
-    });
+    let frf = |name: &str| o.closed.iter().find(|(c, _)| c == name).map(|(_, e)| &e.frf);
+    let nominal = match (frf("open"), frf(&r.controller)) {
+        (Some(open), Some(closed)) if r.controller != "open" => band_rms_ratio(
+            open,
+            closed,
+            &m.output,
+            &m.disturbance,
+            NOMINAL_BAND_HZ.0,
+            NOMINAL_BAND_HZ.1,
+        )
+        .ok(),
+        _ => None,
+    };
     let v = r.versus_open.as_ref();
     let commands: Vec<String> = m
         .actuators
@@ -397,8 +394,7 @@ fn scenario_summary(o: &ScenarioOutcome) -> ScenarioSummary {
         controllers: r
             .runs
             .iter()
-            .enumerate()
-            .map(|(i, run)| controller_summary(o, i, run))
+            .map(|run| controller_summary(o, run))
             .collect(),
     }
 }
