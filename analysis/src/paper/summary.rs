@@ -317,7 +317,12 @@ fn max_abs(o: &ScenarioOutcome, controller: &str, names: &[String]) -> f64 {
 
 fn controller_summary(o: &ScenarioOutcome, r: &RunResult) -> ControllerSummary {
     let m = &o.set.manifest;
-    let frf = |name: &str| o.closed.iter().find(|(c, _)| c == name).map(|(_, e)| &e.frf);
+    let frf = |name: &str| {
+        o.closed
+            .iter()
+            .find(|(c, _)| c == name)
+            .map(|(_, e)| &e.frf)
+    };
     let nominal = match (frf("open"), frf(&r.controller)) {
         (Some(open), Some(closed)) if r.controller != "open" => band_rms_ratio(
             open,
