@@ -26,6 +26,8 @@ enum Command {
     Identify(cmd::identify::Args),
     Rig(cmd::rig::Args),
     Analyze(cmd::analyze::Args),
+    Paper(cmd::paper::Args),
+    Report(cmd::report::Args),
     Simulate(cmd::simulate::Args),
 }
 
@@ -40,6 +42,8 @@ fn main() -> ExitCode {
         Command::Identify(a) => cmd::identify::run(a),
         Command::Rig(a) => cmd::rig::run(a),
         Command::Analyze(a) => cmd::analyze::run(a),
+        Command::Paper(a) => cmd::paper::run(a),
+        Command::Report(a) => cmd::report::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
     };
     match result {

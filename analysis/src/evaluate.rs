@@ -420,6 +420,25 @@ fn coherence_summary(est: &FrfEstimate) -> Result<CoherenceSummary, EvalError> {
     })
 }
 
+/// The Welch plan of [`evaluate_runs`]: Hann, overlap 2/3, constant detrend, segment length
+/// `settings.nperseg` or [`auto_nperseg`] of the shortest record (`shortest` samples).
+pub fn welch_plan(shortest: usize, settings: &AnalyzeSettings) -> Result<WelchConfig, EvalError> {
+    let nperseg = match settings.nperseg {
+        Some(n) => n,
+        None => auto_nperseg(shortest).ok_or_else(|| {
+            EvalError::Empty(format!(
+                "runs of {shortest} samples are too short for {MIN_AVERAGES} Welch averages"
+            ))
+        })?,
+    };
+    Ok(WelchConfig {
+        nperseg,
+        overlap: Overlap::Fraction(2.0 / 3.0),
+        window: Window::Hann,
+        detrend: Detrend::Constant,
+    })
+}
+
 /// Evaluate every run of `set` (paper Section 4): output RMS, actuator saturation, observer error,
 /// closed-loop FRF disturbance -> output with coherence and, against the `open` run when the set
 /// has one, the RMS ratio, the attenuation per mode, the band RMS ratio and the amplifying bands.
@@ -433,20 +452,8 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
         _ => return Err(EvalError::Empty("the run set has no runs".into())),
     };
     let fs = first.fs_hz();
-    let nperseg = match settings.nperseg {
-        Some(n) => n,
-        None => auto_nperseg(shortest).ok_or_else(|| {
-            EvalError::Empty(format!(
-                "runs of {shortest} samples are too short for {MIN_AVERAGES} Welch averages"
-            ))
-        })?,
-    };
-    let config = WelchConfig {
-        nperseg,
-        overlap: Overlap::Fraction(2.0 / 3.0),
-        window: Window::Hann,
-        detrend: Detrend::Constant,
-    };
+    let config = welch_plan(shortest, settings)?;
+    let nperseg = config.nperseg;
     let frfs: Vec<FrfEstimate> = closed_loop_frfs(set, &config)?
         .into_iter()
         .map(|(_, e)| e)

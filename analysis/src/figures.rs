@@ -370,6 +370,8 @@ impl Figure {
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
+        enc.set_compression(png::Compression::Best);
+        enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
         let mut writer = enc.write_header().map_err(png_err)?;
         writer.write_image_data(&rgb).map_err(png_err)?;
         writer.finish().map_err(png_err)?;
@@ -847,7 +849,15 @@ fn draw_panel<DB: DrawingBackend>(
             let y = (row * LEGEND_ROW_H + LEGEND_ROW_H / 2) as i32;
             let x = *x as i32;
             match s.mark {
-                Mark::Line => draw_path(&top, vec![(x, y), (x + 30, y)], &s.style)?,
+                // at least 3 px, so that the colour of a thin curve reads in the legend
+                Mark::Line => draw_path(
+                    &top,
+                    vec![(x, y), (x + 30, y)],
+                    &Style {
+                        width: s.style.width.max(3),
+                        ..s.style
+                    },
+                )?,
                 Mark::Points(m) | Mark::Stems(m) => {
                     draw_marker(&top, (x + 15, y), m, s.style.shape())?
                 }
@@ -1063,13 +1073,12 @@ pub fn frf_figure(
             10.0 * (hi / 10.0 + 0.3).ceil(),
         );
         let (plo, phi) = data_extent(&ph, false).unwrap_or((-180.0, 180.0));
-        ph.y.step = Some(if phi - plo > 1000.0 {
-            360.0
-        } else if phi - plo > 400.0 {
-            180.0
-        } else {
-            90.0
-        });
+        // 90 deg times a power of two, at most 8 steps over the range
+        let mut step = 90.0;
+        while (phi - plo) / step > 8.0 {
+            step *= 2.0;
+        }
+        ph.y.step = Some(step);
         mags.push(mag);
         phases.push(ph);
     }

@@ -8,6 +8,8 @@ pub mod frf;
 pub mod identify;
 pub mod input;
 pub mod inspect;
+pub mod paper;
+pub mod report;
 pub mod rig;
 pub mod simulate;
 
