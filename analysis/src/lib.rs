@@ -5,10 +5,9 @@
 //! - [`sim`]: the closed-loop simulator (plant, controller, noise, actuator limit);
 //! - [`runs`]: the runs directory (manifest + one time record per controller);
 //! - [`evaluate`]: attenuation per mode, RMS ratios, saturation, observer error;
+//! - [`experiments`]: the paper's scenarios and baselines on the virtual rig -> runs;
 //! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font);
 //! - [`paper`]: the whole study of the paper in one call (`avc paper`).
-//! - [`experiments`]: the paper's scenarios and baselines on the virtual rig -> runs;
-//! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font).
 
 pub mod evaluate;
 pub mod experiments;

@@ -1,5 +1,6 @@
 //! `avc report`: the scenario figures of a runs directory (simulated or recorded).
 
+use super::input::{FormatArg, MatArgs};
 use super::CmdResult;
 use avc_analysis::evaluate::AnalyzeSettings;
 use avc_analysis::paper::scenario_figures::write_report;
@@ -18,8 +19,13 @@ use std::path::PathBuf;
 /// Example: `avc report runs/pulse -o report/pulse --window 0.3:2`
 #[derive(clap::Args)]
 pub struct Args {
-    /// Runs directory: `manifest.json` and one `<controller>.csv` per controller.
+    /// Runs directory: `manifest.json` and one time record per controller, `<controller>.csv`,
+    /// `.uff`, `.unv` or `.mat` (whichever exists; only one may).
     runs: PathBuf,
+    #[command(flatten)]
+    format: FormatArg,
+    #[command(flatten)]
+    mat: MatArgs,
     /// Time window of the time-domain figures, `START:END` in seconds (default: all).
     #[arg(long, value_parser = parse_window)]
     window: Option<(f64, f64)>,
@@ -56,7 +62,7 @@ pub fn run(a: Args) -> CmdResult {
         )
         .into());
     }
-    let set = read_runs(&a.runs)?;
+    let set = read_runs(&a.runs, a.format.format, &a.mat.options())?;
     if a.out == a.runs {
         return Err(format!(
             "{}: the output directory is the runs directory",

@@ -10,9 +10,14 @@
 //!    1–800 Hz, whose A is the generator S of eq. (2) ([`disturbance_generator`]). Lines below
 //!    1 Hz are left out: the piezo patches have no static path to the velocity (0.125 Hz is
 //!    noise), and the same band is plotted in the figures.
-//! 3. **Design** ([`design`]): [`RepetitiveDesign`] with the paper's defaults (the constraint
-//!    in DAQ volts) and the internal
-//!    model of the lowest oscillatory mode of the identified S ([`first_oscillatory_mode`]; the
+//! 3. **Design** ([`design`]): [`RepetitiveDesign`] with the paper's defaults expressed in the
+//!    design's input unit, DAQ volts (amplifier gain `g` = 100 inside the plant): the constraint
+//!    `+-200 V / g`, the input weight `r_weight = 3e-3 g^2` (the paper's weight per actuator volt
+//!    squared); one deliberate departure, the observer's measurement weight `rf = 2` instead of
+//!    2e-4 (a slower Kalman predictor): with the paper's `rf` the loop on the 10-mode truth is
+//!    unstable through spillover into the 416 Hz mode, which the 0–250 Hz plant FRF cannot
+//!    identify (stable with 3 truth modes, unstable from 4 on; `analysis/tests/experiments.rs`);
+//!    and the internal model of the lowest oscillatory mode of the identified S ([`first_oscillatory_mode`]; the
 //!    paper's `osc103.86`, 16.53 Hz, is the first mode of its own S).
 
 use crate::rig::config::RigConfig;
@@ -196,6 +201,9 @@ pub struct Designed {
     pub design: RepetitiveDesign,
 }
 
+/// Observer measurement weight of the rig design (module docs, step 3; the paper: 2e-4).
+pub const SPILLOVER_SAFE_RF: f64 = 2.0;
+
 /// The repetitive MPC (+ DRC) of the identified plant and disturbance path (module docs). The
 /// identified plant's patch inputs are DAQ volts (the FRF's reference, the amplifier gain
 /// inside, which is also the scale of the paper's Appendix A plant: the rig's calibration
@@ -216,7 +224,10 @@ pub fn design(
         internal_model: first_oscillatory_mode(&generator, defaults.ts)?,
         ..defaults
     };
-    config.constraints.umax = vec![rig.amplifier.limit_v / rig.amplifier.gain];
+    let gain = rig.amplifier.gain;
+    config.constraints.umax = vec![rig.amplifier.limit_v / gain];
+    config.mpc.r_weight *= gain * gain;
+    config.observer.rf = SPILLOVER_SAFE_RF;
     let design = RepetitiveDesign::new(plant, &generator, &config)?;
     Ok(Designed { generator, design })
 }
