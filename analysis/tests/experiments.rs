@@ -117,9 +117,11 @@ fn baselines_are_tuned_reproducibly() {
     assert_eq!(again.pid().unwrap(), &pid);
     let lqg = ctx.lqg().unwrap();
     let (target, got) = (lqg.target_saturation_s.unwrap(), lqg.saturation_s.unwrap());
+    // With the rollout saturation handling the MPC hands over to its fallback within tens of
+    // milliseconds (control/INTERPRETATION.md item 21), so its time at the limit is short.
     assert!(
-        target > 1.0,
-        "the MPC saturates in the saturation scenario: {target} s"
+        target > 0.0,
+        "the MPC reaches the limit in the saturation scenario: {target} s"
     );
     assert!(got > 0.5 * target, "LQG {got} s vs MPC {target} s");
 }

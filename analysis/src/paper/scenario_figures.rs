@@ -273,6 +273,7 @@ impl Responses {
         controllers: &[&str],
         output: usize,
         fmax_hz: f64,
+        min_coherence: f64,
     ) -> Self {
         let mut r = Responses {
             labels: Vec::new(),
@@ -295,12 +296,23 @@ impl Responses {
                 ..controller_style(name, i)
             });
             r.freqs.push(keep.iter().map(|&k| f[k]).collect());
-            r.h.push(keep.iter().map(|&k| est.frf.h()[k][(output, 0)]).collect());
-            r.coh.push(
+            let coh: Vec<f64> = keep
+                .iter()
+                .map(|&k| est.multiple_coherence[output][k])
+                .collect();
+            r.h.push(
                 keep.iter()
-                    .map(|&k| est.multiple_coherence[output][k])
+                    .zip(&coh)
+                    .map(|(&k, &c)| {
+                        if c >= min_coherence {
+                            est.frf.h()[k][(output, 0)]
+                        } else {
+                            Complex64::new(f64::NAN, f64::NAN)
+                        }
+                    })
                     .collect(),
             );
+            r.coh.push(coh);
         }
         r
     }
@@ -327,7 +339,7 @@ pub fn closed_loop_frf_figure(
     fmax_hz: f64,
 ) -> Result<Figure, FigureError> {
     let m = &set.manifest;
-    let r = Responses::collect(set, closed, controllers, 0, fmax_hz);
+    let r = Responses::collect(set, closed, controllers, 0, fmax_hz, 0.0);
     let panel_title = format!("{} / {}", m.output, m.disturbance);
     let ylabel = format!("Magnitude (dB re 1 {} per {})", "m/s", "N");
     frf_figure(
@@ -352,7 +364,7 @@ pub fn closed_loop_coherence_figure(
     controllers: &[&str],
     fmax_hz: f64,
 ) -> Result<Figure, FigureError> {
-    let r = Responses::collect(set, closed, controllers, 0, fmax_hz);
+    let r = Responses::collect(set, closed, controllers, 0, fmax_hz, 0.0);
     let curves: Vec<Curve> = (0..r.labels.len())
         .map(|i| Curve {
             name: &r.labels[i],
@@ -367,7 +379,13 @@ pub fn closed_loop_coherence_figure(
     coherence_figure(title, &curves, Scale::Log)
 }
 
-/// The controllers' FRF output -> each actuator (one column per actuator, paper Fig. 14);
+/// Lines of a controller FRF drawn only where the coherence output -> actuator reaches this:
+/// above the band where the output is at the sensor's noise floor the H2 estimate is noise, and
+/// its unwrapped phase would wander over thousands of degrees.
+pub const CONTROLLER_FRF_MIN_COHERENCE: f64 = 0.5;
+
+/// The controllers' FRF output -> each actuator (one column per actuator, paper Fig. 14),
+/// drawn where the coherence is at least [`CONTROLLER_FRF_MIN_COHERENCE`] (gaps elsewhere);
 /// `controller` from [`crate::evaluate::controller_frfs`].
 pub fn controller_frf_figure(
     title: &str,
@@ -378,7 +396,16 @@ pub fn controller_frf_figure(
 ) -> Result<Figure, FigureError> {
     let m = &set.manifest;
     let per_actuator: Vec<Responses> = (0..m.actuators.len())
-        .map(|j| Responses::collect(set, controller, controllers, j, fmax_hz))
+        .map(|j| {
+            Responses::collect(
+                set,
+                controller,
+                controllers,
+                j,
+                fmax_hz,
+                CONTROLLER_FRF_MIN_COHERENCE,
+            )
+        })
         .collect();
     let titles: Vec<String> = m
         .actuators
