@@ -34,7 +34,8 @@ fn check(fig: &Figure, name: &str, must_contain: &[&str]) {
     let png = std::fs::read(&files.png).unwrap();
     let svg = std::fs::read_to_string(&files.svg).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}: not a PNG");
-    assert!(png.len() > 20_000, "{name}: PNG only {} bytes", png.len());
+    // a blank canvas of this size compresses (best PNG compression) to a few kB
+    assert!(png.len() > 10_000, "{name}: PNG only {} bytes", png.len());
     assert!(
         svg.starts_with("<svg") && svg.len() > 5_000,
         "{name}: SVG too small"
