@@ -4,24 +4,10 @@
 //! `--nocapture` for the numbers; the test pins the finding that the feed-forward changes the
 //! RMS by less than 1 % in both scenarios.
 
-use avc_analysis::sim::{ClosedLoop, Setup};
-use avc_control::design::{DesignConfig, RepetitiveDesign};
+mod common;
+
 use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions};
-use avc_ident::discretize::{c2d, Method};
-use avc_ident::model_io::read_model;
-use std::path::PathBuf;
-
-const TS: f64 = 500e-6;
-
-fn dataset(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../datasets/appendix_a")
-        .join(name)
-}
-
-fn rms(x: &[f64]) -> f64 {
-    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
-}
+use common::{appendix_a_loop, rms, TS};
 
 fn correlation(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len() as f64;
@@ -34,21 +20,7 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn drc_changes_the_rms_by_under_one_percent() {
-    let plant = read_model(&dataset("plant.json")).unwrap();
-    let dist = read_model(&dataset("disturbance.json")).unwrap();
-    let design = RepetitiveDesign::new(&plant, &dist, &DesignConfig::default()).unwrap();
-    let setup = Setup {
-        actuators: vec!["piezo1".into(), "piezo2".into()],
-        disturbances: vec!["shaker".into()],
-        measured: vec!["ldv".into()],
-        u_max: 200.0,
-        sensor_noise_rms: 0.0,
-        input_noise_rms: 0.0,
-        seed: 1,
-        output_delay: 0,
-        input_delay: 0,
-    };
-    let sim = ClosedLoop::new(&c2d(&plant, TS, Method::Zoh).unwrap(), setup).unwrap();
+    let (sim, design) = appendix_a_loop();
     let n = 10_000;
     let pulse: Vec<f64> = (0..n).map(|k| if k < 5_000 { 1.0 } else { 0.0 }).collect();
     let t_end = n as f64 * TS;

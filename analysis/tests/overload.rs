@@ -10,29 +10,17 @@
 //! rollout handling never does worse than the open loop after the overload; both coincide in
 //! the linear range. Run with `--nocapture` for the table.
 
-use avc_analysis::sim::{ClosedLoop, OpenLoop, Setup};
-use avc_control::design::{DesignConfig, RepetitiveDesign};
-use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions, SaturationHandling};
-use avc_ident::discretize::{c2d, Method};
-use avc_ident::model_io::read_model;
-use std::path::PathBuf;
+mod common;
 
-const TS: f64 = 500e-6;
+use avc_analysis::sim::{ClosedLoop, OpenLoop};
+use avc_control::design::RepetitiveDesign;
+use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions, SaturationHandling};
+use common::{appendix_a_loop, rms, TS};
 const STEPS: usize = 10_000;
 /// The pulse is on for the first 2.5 s; "after the overload" = the last 2 s.
 const PULSE_OFF: usize = 5_000;
 const LAST_2S: usize = 6_000;
 const FACTORS: [f64; 6] = [1.05, 1.1, 1.2, 1.5, 2.0, 3.0];
-
-fn dataset(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../datasets/appendix_a")
-        .join(name)
-}
-
-fn rms(x: &[f64]) -> f64 {
-    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
-}
 
 /// Frequency (Hz) of the largest DFT line of `x` up to 400 Hz (resolution 1 / duration).
 fn dominant_hz(x: &[f64]) -> f64 {
@@ -68,21 +56,7 @@ struct Bench {
 
 impl Bench {
     fn new() -> Self {
-        let plant = read_model(&dataset("plant.json")).unwrap();
-        let dist = read_model(&dataset("disturbance.json")).unwrap();
-        let design = RepetitiveDesign::new(&plant, &dist, &DesignConfig::default()).unwrap();
-        let setup = Setup {
-            actuators: vec!["piezo1".into(), "piezo2".into()],
-            disturbances: vec!["shaker".into()],
-            measured: vec!["ldv".into()],
-            u_max: 200.0,
-            sensor_noise_rms: 0.0,
-            input_noise_rms: 0.0,
-            seed: 1,
-            output_delay: 0,
-            input_delay: 0,
-        };
-        let sim = ClosedLoop::new(&c2d(&plant, TS, Method::Zoh).unwrap(), setup).unwrap();
+        let (sim, design) = appendix_a_loop();
         Bench { sim, design }
     }
 
