@@ -30,7 +30,8 @@ pub struct Args {
     /// (Parsed by `run`, so that a bad name is a one-line error like every other.)
     #[arg(long)]
     scenario: String,
-    /// Controllers, comma-separated: open, mpc, mpc-drc, pid, lqg.
+    /// Controllers, comma-separated: open, mpc, mpc-drc, pid, lqg, mpc-paper (the MPC with the
+    /// paper's saturation handling).
     #[arg(
         long,
         value_delimiter = ',',

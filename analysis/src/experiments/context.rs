@@ -25,7 +25,7 @@ use crate::sim::{ClosedLoop, OpenLoop, Setup};
 use avc_control::controller::{Controller, Telemetry};
 use avc_control::design::RepetitiveDesign;
 use avc_control::lqg::{Lqg, LqgSettings};
-use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions};
+use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions, SaturationHandling};
 use avc_control::pid::{Pid, PidSettings};
 use avc_ident::discretize::{c2d, Method};
 use avc_ident::lti::StateSpace;
@@ -334,6 +334,14 @@ impl ExperimentContext {
             K::Mpc | K::MpcDrc => {
                 let opts = RuntimeOptions {
                     drc: kind == K::MpcDrc,
+                    ..RuntimeOptions::from_design(d)
+                };
+                Box::new(RepetitiveMpc::new(d, opts)?)
+            }
+            K::MpcPaper => {
+                let opts = RuntimeOptions {
+                    drc: false,
+                    saturation: SaturationHandling::Paper,
                     ..RuntimeOptions::from_design(d)
                 };
                 Box::new(RepetitiveMpc::new(d, opts)?)

@@ -174,19 +174,24 @@ pub enum ControllerKind {
     Pid,
     /// The clipped LQG baseline.
     Lqg,
+    /// The repetitive MPC (no DRC) with the paper's saturation handling (first move
+    /// constrained, nothing else; `control::mpc::rollout::SaturationHandling::Paper`), to show
+    /// the limit cycle the default rollout fallback removes.
+    MpcPaper,
 }
 
 impl ControllerKind {
     /// Every controller, in the paper's order.
-    pub const ALL: [ControllerKind; 5] = [
+    pub const ALL: [ControllerKind; 6] = [
         ControllerKind::Open,
         ControllerKind::Mpc,
         ControllerKind::MpcDrc,
         ControllerKind::Pid,
         ControllerKind::Lqg,
+        ControllerKind::MpcPaper,
     ];
 
-    /// The run name (`open`, `mpc`, `mpc-drc`, `pid`, `lqg`).
+    /// The run name (`open`, `mpc`, `mpc-drc`, `pid`, `lqg`, `mpc-paper`).
     pub fn name(self) -> &'static str {
         match self {
             ControllerKind::Open => "open",
@@ -194,6 +199,7 @@ impl ControllerKind {
             ControllerKind::MpcDrc => "mpc-drc",
             ControllerKind::Pid => "pid",
             ControllerKind::Lqg => "lqg",
+            ControllerKind::MpcPaper => "mpc-paper",
         }
     }
 }
@@ -206,7 +212,7 @@ impl std::fmt::Display for ControllerKind {
 
 /// An unknown controller name.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown controller `{0}` (expected open, mpc, mpc-drc, pid or lqg)")]
+#[error("unknown controller `{0}` (expected open, mpc, mpc-drc, pid, lqg or mpc-paper)")]
 pub struct UnknownController(pub String);
 
 impl std::str::FromStr for ControllerKind {

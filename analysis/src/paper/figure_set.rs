@@ -167,14 +167,17 @@ fn build(study: &Study, f: &FigureSpec) -> Result<Figure, FigureError> {
             )
         }
         "fig15_saturation_response" => {
-            response_figure(t, &sat()?.set, &["open", "lqg", "mpc", "mpc-drc"], sw)
+            response_figure(t, &sat()?.set, &["open", "lqg", "mpc", "mpc-paper"], sw)
         }
         "fig16_saturation_efforts" => {
-            efforts_figure(t, &sat()?.set, &["lqg", "mpc", "mpc-drc"], sw)
+            efforts_figure(t, &sat()?.set, &["lqg", "mpc", "mpc-paper"], sw)
         }
-        "fig16b_saturation_commands" => {
-            super::scenario_figures::commands_figure(t, &sat()?.set, &["lqg", "mpc", "mpc-drc"], sw)
-        }
+        "fig16b_saturation_commands" => super::scenario_figures::commands_figure(
+            t,
+            &sat()?.set,
+            &["lqg", "mpc", "mpc-paper"],
+            sw,
+        ),
         other => Err(FigureError::BadParameter(format!(
             "unknown figure `{other}`"
         ))),

@@ -28,7 +28,7 @@ pub const DISTURBANCE_ESTIMATE_CHANNEL: &str = "d_estimate";
 pub const COMMAND_SUFFIX: &str = "_cmd";
 
 /// The name of a controller in legends: `open loop`, `MPC`, `MPC+DRC`, `PID`, `LQG (clipped)`,
-/// or the run name.
+/// `MPC (paper's saturation handling)`, or the run name.
 pub fn controller_label(name: &str) -> String {
     match name {
         "open" => "open loop".into(),
@@ -36,19 +36,20 @@ pub fn controller_label(name: &str) -> String {
         "mpc-drc" => "MPC+DRC".into(),
         "pid" => "PID".into(),
         "lqg" => "LQG (clipped)".into(),
+        "mpc-paper" => "MPC (paper's saturation handling)".into(),
         other => other.into(),
     }
 }
 
 /// The fixed style of a controller: the palette entry of its place in
-/// `open, mpc, mpc-drc, pid, lqg`, other names after these (`position` in the run set).
+/// `open, mpc, mpc-drc, pid, lqg, mpc-paper`, other names after these (`position` in the run set).
 pub fn controller_style(name: &str, position: usize) -> Style {
-    let known = ["open", "mpc", "mpc-drc", "pid", "lqg"];
+    let known = ["open", "mpc", "mpc-drc", "pid", "lqg", "mpc-paper"];
     Style::nth(
         known
             .iter()
             .position(|k| *k == name)
-            .unwrap_or(5 + position),
+            .unwrap_or(known.len() + position),
     )
 }
 
