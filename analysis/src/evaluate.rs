@@ -558,25 +558,13 @@ pub fn closed_loop_frfs(
     config: &WelchConfig,
 ) -> Result<Vec<(String, FrfEstimate)>, EvalError> {
     let m = &set.manifest;
-    set.runs
-        .iter()
-        .map(|(c, rec)| {
-            estimate_frf(
-                rec,
-                &[m.disturbance.as_str()],
-                &[m.output.as_str()],
-                config,
-                Estimator::H1,
-                None,
-                None,
-            )
-            .map(|e| (c.clone(), e))
-            .map_err(|source| EvalError::Spectral {
-                controller: c.clone(),
-                source,
-            })
-        })
-        .collect()
+    run_frfs(
+        set.runs.iter(),
+        &[m.disturbance.as_str()],
+        &[m.output.as_str()],
+        config,
+        Estimator::H1,
+    )
 }
 
 /// The controller's own FRF from the measured output to each actuator voltage (paper Fig 14,
@@ -590,26 +578,32 @@ pub fn controller_frfs(
 ) -> Result<Vec<(String, FrfEstimate)>, EvalError> {
     let m = &set.manifest;
     let actuators: Vec<&str> = m.actuators.iter().map(String::as_str).collect();
-    set.runs
-        .iter()
-        .filter(|(c, _)| c != OPEN_LOOP)
-        .map(|(c, rec)| {
-            estimate_frf(
-                rec,
-                &[m.output.as_str()],
-                &actuators,
-                config,
-                Estimator::H2,
-                None,
-                None,
-            )
+    run_frfs(
+        set.runs.iter().filter(|(c, _)| c != OPEN_LOOP),
+        &[m.output.as_str()],
+        &actuators,
+        config,
+        Estimator::H2,
+    )
+}
+
+/// The Welch FRF `excitation -> responses` of each run, named by its controller.
+fn run_frfs<'a>(
+    runs: impl Iterator<Item = &'a (String, TimeRecord)>,
+    excitation: &[&str],
+    responses: &[&str],
+    config: &WelchConfig,
+    estimator: Estimator,
+) -> Result<Vec<(String, FrfEstimate)>, EvalError> {
+    runs.map(|(c, rec)| {
+        estimate_frf(rec, excitation, responses, config, estimator, None, None)
             .map(|e| (c.clone(), e))
             .map_err(|source| EvalError::Spectral {
                 controller: c.clone(),
                 source,
             })
-        })
-        .collect()
+    })
+    .collect()
 }
 
 /// A channel the manifest names (present when the set came from [`crate::runs::read_runs`]).

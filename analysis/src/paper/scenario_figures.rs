@@ -342,11 +342,10 @@ pub fn closed_loop_frf_figure(
     let m = &set.manifest;
     let r = Responses::collect(set, closed, controllers, 0, fmax_hz, 0.0);
     let panel_title = format!("{} / {}", m.output, m.disturbance);
-    let ylabel = format!("Magnitude (dB re 1 {} per {})", "m/s", "N");
     frf_figure(
         title,
         if m.output == "ldv" && m.disturbance == "shaker" {
-            &ylabel
+            "Magnitude (dB re 1 m/s per N)"
         } else {
             "Magnitude (dB)"
         },
