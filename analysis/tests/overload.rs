@@ -7,8 +7,10 @@
 //! last 2 s (the pulse is off from 2.5 s) and its dominant frequency. The overload cases are
 //! chaotic and solver-dependent (REFERENCE §10.4), so only the qualitative properties are
 //! asserted: the paper's formulation keeps oscillating after the overload at some factor; the
-//! rollout handling never does worse than the open loop after the overload; both coincide in
-//! the linear range. Run with `--nocapture` for the table.
+//! rollout handling never does worse than the open loop after the overload, and over the whole
+//! run (the pulse included) no more than 15 % worse (measured 0.98-1.10: against this step the
+//! damping fallback barely acts on the slow real mode); both coincide in the linear range. Run
+//! with `--nocapture` for the table.
 
 mod common;
 
@@ -115,6 +117,11 @@ fn rollout_removes_the_overload_limit_cycle_and_keeps_the_linear_range() {
             p.ratio, p.after, p.after_open, p.hz, r.ratio, r.after, r.after_open, r.hz
         );
         paper_cycles |= p.after > p.after_open;
+        assert!(
+            r.ratio <= 1.15,
+            "rollout at {f}x: RMS {} x open loop",
+            r.ratio
+        );
         assert!(
             r.after <= r.after_open,
             "rollout at {f}x: RMS after the overload {} > open loop {}",

@@ -20,9 +20,11 @@
 //! Saturation handling ([`SaturationHandling`], `control/INTERPRETATION.md` item 21): `Paper`
 //! stops here. `Rollout` (the default) clamps the command to the limits itself and records the
 //! clamped value as applied, and hands the actuators to the open-loop rollout
-//! ([`RolloutFallback`]) as soon as step 3 finds the unconstrained move violating a constraint;
-//! the MPC keeps running on the applied input (observer, `Gamma^-1` history) and takes over
-//! again after `hold` seconds in which its unconstrained move stayed within the limits.
+//! ([`RolloutFallback`]) once step 3 has found the unconstrained move violating a constraint
+//! for `patience` (net); the MPC keeps running on the applied input (observer, `Gamma^-1`
+//! history) and takes over again after `hold` seconds in which its unconstrained move stayed
+//! within the limits, the hold doubling on every quick re-entry (a persistent overload is not
+//! handed back and forth).
 
 use super::constraints::InputConstraints;
 pub use super::rollout::SaturationHandling;
@@ -92,6 +94,8 @@ pub enum ControllerBuildError {
 
 /// Stop the time-varying Kalman gain table once within this of the steady gain (relative).
 const KALMAN_SCHEDULE_TOL: f64 = 1e-9;
+/// Doublings of the hand-back hold on repeated quick re-entries (0.5 s -> at most 8 s).
+pub const MAX_HOLD_DOUBLINGS: u32 = 4;
 /// Longest time-varying Kalman gain table.
 const KALMAN_SCHEDULE_MAX: usize = 200_000;
 
@@ -156,6 +160,10 @@ pub struct RepetitiveMpc {
     // state
     in_fallback: bool,
     calm_steps: usize,
+    /// The current hold (doubled on a quick re-entry, see [`RepetitiveMpc::select_fallback`]).
+    hold_steps: usize,
+    /// Steps since the MPC last took over from the fallback.
+    since_exit: usize,
     violating_steps: usize,
     started: bool,
     u_past: Vec<f64>,
@@ -223,8 +231,7 @@ impl RepetitiveMpc {
             d.plant.sys.b(),
             d.plant.sys.c(),
             &d.plant.h,
-            d.config.mpc.q_weight,
-            d.config.mpc.r_weight,
+            &aug.gamma,
             &d.constraints.umax,
             (o.qf_b, o.qf_i, o.rf),
         )?;
@@ -249,6 +256,8 @@ impl RepetitiveMpc {
             fallback,
             in_fallback: false,
             calm_steps: 0,
+            hold_steps: opts.hold_steps,
+            since_exit: usize::MAX,
             violating_steps: 0,
             started: false,
             u_past: vec![0.0; nw * m],
@@ -374,25 +383,35 @@ impl RepetitiveMpc {
     }
 
     /// Rollout hand-over logic for this step, given whether the MPC's move violated a
-    /// constraint; true if the fallback drives the actuators.
+    /// constraint; true if the fallback drives the actuators. The hold backs off: a hand-over
+    /// within one hold of the MPC taking over doubles the next hold (up to
+    /// [`MAX_HOLD_DOUBLINGS`] times), a hand-over after a longer MPC spell resets it, so a
+    /// persistent overload is not handed back and forth.
     fn select_fallback(&mut self, violated: bool) -> bool {
         if self.opts.saturation == SaturationHandling::Paper {
             return false;
         }
+        self.since_exit = self.since_exit.saturating_add(1);
         if violated {
             self.calm_steps = 0;
             self.violating_steps += 1;
             if !self.in_fallback && self.violating_steps > self.opts.patience_steps {
                 self.in_fallback = true;
                 self.stats.fallback_entries += 1;
+                self.hold_steps = if self.since_exit <= self.hold_steps {
+                    (2 * self.hold_steps).min(self.opts.hold_steps << MAX_HOLD_DOUBLINGS)
+                } else {
+                    self.opts.hold_steps
+                };
             }
         } else {
             self.violating_steps = self.violating_steps.saturating_sub(1);
             if self.in_fallback {
                 self.calm_steps += 1;
-                if self.calm_steps >= self.opts.hold_steps {
+                if self.calm_steps >= self.hold_steps {
                     self.in_fallback = false;
                     self.violating_steps = 0;
+                    self.since_exit = 0;
                 }
             }
         }
@@ -429,6 +448,8 @@ impl Controller for RepetitiveMpc {
         self.fallback.reset();
         self.in_fallback = false;
         self.calm_steps = 0;
+        self.hold_steps = self.opts.hold_steps;
+        self.since_exit = usize::MAX;
         self.violating_steps = 0;
         self.stats = QpStats::default();
         self.qp.reset();
