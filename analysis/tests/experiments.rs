@@ -125,3 +125,31 @@ fn baselines_are_tuned_reproducibly() {
     );
     assert!(got > 0.5 * target, "LQG {got} s vs MPC {target} s");
 }
+
+/// The saturation chirp (6–25 Hz, 2x the cancelling force, compressed to 4 s) and 2 s of
+/// silence on the rig's truth model: the rollout MPC ends at the noise floor, below the open
+/// loop's ringing, and does better than the open loop over the event.
+#[test]
+fn the_mpc_recovers_from_the_rig_saturation_event() {
+    let ctx = context();
+    let sim = ctx.closed_loop().unwrap();
+    let mut w = ctx.disturbance(Scenario::Saturation, Some(4.0)).unwrap();
+    let event = w.len();
+    w.extend(std::iter::repeat_n(0.0, event / 2));
+    let tail = event + event / 4; // the last 1.5 s
+    let rms = |x: &[f64]| (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
+    let run = |kind: ControllerKind| {
+        let mut c = ctx.controller(kind).unwrap();
+        let run = sim.run(c.as_mut(), &[&w]).unwrap();
+        let y = run.channel("ldv").unwrap().to_vec();
+        (rms(&y[..event]), rms(&y[tail..]))
+    };
+    let (open_event, open_tail) = run(ControllerKind::Open);
+    let (mpc_event, mpc_tail) = run(ControllerKind::Mpc);
+    println!(
+        "event RMS / open {:.3}, tail {mpc_tail:.3e} vs open {open_tail:.3e}",
+        mpc_event / open_event
+    );
+    assert!(mpc_event < open_event, "{mpc_event} vs open {open_event}");
+    assert!(mpc_tail < 0.1 * open_tail, "{mpc_tail} vs open {open_tail}");
+}
