@@ -18,12 +18,18 @@
 //! 4. in the saturation event the MPCs' commands stay within the limit (|u_cmd| <= u_max)
 //!    while the clipped LQG, spending as long at the limit, attenuates less (larger output RMS
 //!    ratio than either MPC).
+//! 5. the closed-loop FRF measurements are coherent away from resonances and anti-resonances
+//!    (paper Fig. 13): in the random scenario every controller's coherence exceeds
+//!    [`COHERENCE_REQUIRED`] on every line [`crate::evaluate::away_lines`] keeps in 1–800 Hz
+//!    ([`ControllerSummary::coherence_away`] has the numbers per band).
 
 use super::figure_set::FIGURES;
 use super::scenario_figures::COMMAND_SUFFIX;
 use super::stages::{Designed, IdentifiedModel, Measured};
 use super::{PaperError, ScenarioOutcome};
-use crate::evaluate::{band_rms_ratio, RunResult, SAT_TOL};
+use crate::evaluate::{
+    band_rms_ratio, AwayCoherence, RunResult, AWAY_BANDS_HZ, COHERENCE_REQUIRED, SAT_TOL,
+};
 use crate::experiments::{ExperimentContext, ExperimentError, Scenario};
 use avc_ident::fsio::write_atomic;
 use avc_ident::subspace::fit::to_db;
@@ -158,6 +164,10 @@ pub struct ControllerSummary {
     /// Bands reaching above [`SPILLOVER_ABOVE_HZ`]: how many, and the worst amplification, dB.
     pub spillover_bands: usize,
     pub spillover_worst_db: Option<f64>,
+    /// Random scenario only: the closed-loop FRF's coherence away from resonances and
+    /// anti-resonances per band ([`crate::evaluate::coherence_away`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub coherence_away: Vec<AwayCoherence>,
 }
 
 /// One scenario.
@@ -384,7 +394,26 @@ fn controller_summary(o: &ScenarioOutcome, r: &RunResult) -> ControllerSummary {
         amplification_bands: worst,
         spillover_bands: spill.len(),
         spillover_worst_db: spill.iter().map(|b| b.worst_db).reduce(f64::max).map(sig),
+        coherence_away: coherence_away_summary(o, r),
     }
+}
+
+/// The rounded [`RunResult::coherence_away`] of a random-scenario run (empty otherwise: the
+/// transient scenarios do not excite the whole band).
+fn coherence_away_summary(o: &ScenarioOutcome, r: &RunResult) -> Vec<AwayCoherence> {
+    if o.scenario != Scenario::Random {
+        return Vec::new();
+    }
+    r.coherence_away
+        .iter()
+        .map(|b| AwayCoherence {
+            fraction_above_0_9: sig(b.fraction_above_0_9),
+            min: sig(b.min),
+            min_hz: sig(b.min_hz),
+            median: sig(b.median),
+            ..*b
+        })
+        .collect()
 }
 
 fn scenario_summary(o: &ScenarioOutcome) -> ScenarioSummary {
@@ -532,7 +561,54 @@ pub fn claims(scenarios: &[ScenarioSummary], u_max: f64) -> Vec<Claim> {
             _ => missing(c4),
         },
     );
+    out.push(coherence_claim(scenarios));
     out
+}
+
+/// Claim 5 of the module documentation.
+fn coherence_claim(scenarios: &[ScenarioSummary]) -> Claim {
+    let claim = "The closed-loop FRF measurements are coherent (> 0.9) away from resonances and anti-resonances";
+    let whole = |c: &ControllerSummary| {
+        c.coherence_away
+            .iter()
+            .find(|b| (b.start_hz, b.end_hz) == AWAY_BANDS_HZ[0])
+            .copied()
+    };
+    let random = scenarios.iter().find(|s| s.scenario == "random");
+    let rows: Vec<(String, AwayCoherence)> = random
+        .map(|s| {
+            s.controllers
+                .iter()
+                .filter_map(|c| whole(c).map(|b| (c.controller.clone(), b)))
+                .collect()
+        })
+        .unwrap_or_default();
+    if rows.is_empty() || rows.len() < random.map_or(0, |s| s.controllers.len()) {
+        return Claim {
+            claim,
+            reproduced: false,
+            evidence: "not evaluated: a run is missing".into(),
+        };
+    }
+    Claim {
+        claim,
+        reproduced: rows.iter().all(|(_, b)| b.min > COHERENCE_REQUIRED),
+        evidence: format!(
+            "random, {}-{} Hz, lines away from resonances and anti-resonances: smallest \
+             coherence (at Hz) / share above {COHERENCE_REQUIRED}: {}",
+            AWAY_BANDS_HZ[0].0,
+            AWAY_BANDS_HZ[0].1,
+            rows.iter()
+                .map(|(c, b)| format!(
+                    "{c} {:.3} ({:.1}) / {:.1} %",
+                    b.min,
+                    b.min_hz,
+                    100.0 * b.fraction_above_0_9
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
 }
 
 impl Summary {
@@ -741,6 +817,7 @@ impl Summary {
             }
             let _ = writeln!(w);
         }
+        coherence_markdown(w, &self.scenarios);
         let _ = writeln!(w, "## Wall time (this machine; not in summary.json)\n");
         let _ = writeln!(w, "| stage | seconds |\n|---|---|");
         for t in &timing.stages {
@@ -771,6 +848,52 @@ impl Summary {
 }
 
 /// A markdown table cell: `|` escaped.
+/// The coherence table of the random scenario ([`ControllerSummary::coherence_away`]).
+fn coherence_markdown(w: &mut String, scenarios: &[ScenarioSummary]) {
+    let Some(random) = scenarios.iter().find(|s| s.scenario == "random") else {
+        return;
+    };
+    let _ = writeln!(
+        w,
+        "## Coherence of the closed-loop FRFs (random)\n\nShaker -> LDV, on the lines away from \
+         resonances and anti-resonances (|H| within 3 dB of its local median over +-5 %, and 2 \
+         lines from any line that is not): share above {COHERENCE_REQUIRED}, smallest (at Hz), \
+         median; away lines / lines.\n"
+    );
+    let bands: Vec<String> = AWAY_BANDS_HZ
+        .iter()
+        .map(|(a, b)| format!("{a}–{b} Hz"))
+        .collect();
+    let _ = writeln!(w, "| controller | {} |", bands.join(" | "));
+    let _ = writeln!(w, "|---|{}", "---|".repeat(bands.len()));
+    for c in &random.controllers {
+        let cells: Vec<String> = AWAY_BANDS_HZ
+            .iter()
+            .map(|&(a, b)| {
+                c.coherence_away
+                    .iter()
+                    .find(|x| (x.start_hz, x.end_hz) == (a, b))
+                    .map_or_else(
+                        || "-".to_string(),
+                        |x| {
+                            format!(
+                                "{:.1} %, {:.3} ({:.1}), {:.3}; {}/{}",
+                                100.0 * x.fraction_above_0_9,
+                                x.min,
+                                x.min_hz,
+                                x.median,
+                                x.away_lines,
+                                x.lines
+                            )
+                        },
+                    )
+            })
+            .collect();
+        let _ = writeln!(w, "| {} | {} |", c.controller, cells.join(" | "));
+    }
+    let _ = writeln!(w);
+}
+
 fn cell(s: &str) -> String {
     s.replace('|', "\\|")
 }
