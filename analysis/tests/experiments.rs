@@ -7,7 +7,10 @@
 //! paper's 3e-3 per actuator volt squared, in DAQ volts) and `rf = 2` (a slower observer: with the
 //! paper's 2e-4 the loop destabilises the truth's unmodelled 416 Hz mode).
 
-use avc_analysis::evaluate::{closed_loop_frfs, controller_frfs, evaluate_runs, AnalyzeSettings};
+use avc_analysis::evaluate::{
+    closed_loop_frfs, controller_frfs, evaluate_runs, AnalyzeSettings, AWAY_BANDS_HZ,
+    COHERENCE_REQUIRED,
+};
 use avc_analysis::experiments::{
     run_scenario_for, BaselineSettings, ControllerKind, ExperimentContext, Scenario,
 };
@@ -67,7 +70,10 @@ fn units_and_limits_of_the_rig() {
 }
 
 /// 16 s of the random scenario: the MPCs attenuate the first two modes (mode 3 by only
-/// ~0.3 dB with this design: not asserted, reported) and stay within the limit.
+/// ~0.3 dB with this design: not asserted, reported) and stay within the limit; every run's
+/// closed-loop FRF is coherent (> 0.9) on every line away from resonances and anti-resonances
+/// in each band to 800 Hz (issue 7's acceptance; 9 averages of 4.1 s here, the paper's 20 of
+/// 8 s in `avc paper`).
 #[test]
 fn mpc_attenuates_the_first_modes_on_random_noise() {
     let ctx = context();
@@ -92,6 +98,21 @@ fn mpc_attenuates_the_first_modes_on_random_noise() {
         }
         assert!(run.actuators.iter().all(|a| a.saturation.violations == 0));
         assert!(run.actuators.iter().all(|a| a.saturation.max_abs <= 200.0));
+    }
+    for run in &r.runs {
+        let bands: Vec<(f64, f64)> = run
+            .coherence_away
+            .iter()
+            .map(|b| (b.start_hz, b.end_hz))
+            .collect();
+        assert_eq!(bands, AWAY_BANDS_HZ, "{}", run.controller);
+        for b in &run.coherence_away {
+            assert!(
+                b.min > COHERENCE_REQUIRED && b.away_lines > b.lines / 2,
+                "{}: {b:?}",
+                run.controller
+            );
+        }
     }
     let config = avc_ident::spectral::WelchConfig {
         nperseg: r.nperseg,

@@ -256,14 +256,20 @@ impl Default for DaqConfig {
 
 impl Default for NoiseConfig {
     /// Sensor noise of the order of the 16-bit quantisation of each channel (LDV 2 um/s against a
-    /// 6.1 um/s step), actuator input noise 1 % of the default excitation rms.
+    /// 6.1 um/s step; white at 2 kHz that is 0.063 um/s/sqrt(Hz), the low end of a laser
+    /// vibrometer's noise floor). Actuator input noise 90 uV rms at each amplifier input: the
+    /// 16-bit DAC's quantisation noise `q / sqrt(12)` = 88 uV (q = 20 V / 2^16), with a piezo
+    /// amplifier's own output noise referred to its input (of order 1 mV rms at the output, e.g.
+    /// 0.7 mV for a PiezoDrive PD200: 10 uV at gain 100) added in quadrature; 9 mV rms at the
+    /// patch. (The closed-loop simulation does not quantise its commands, so there it stands for
+    /// the DAC; the measurement experiments quantise them and add it on top.)
     fn default() -> Self {
         Self {
             enabled: true,
             ldv_m_s: 2e-6,
             force_n: 1e-4,
             acc_m_s2: 1e-3,
-            piezo_v: 1e-3,
+            piezo_v: 9e-5,
             shaker_n: 1e-4,
         }
     }
