@@ -89,6 +89,7 @@ fn attenuation_rms_ratio_and_saturation() {
             actuators: vec!["piezo1".into(), "piezo2".into()],
             u_max: U_MAX,
             modes_hz: vec![MODE_HZ],
+            excitation_hz: None,
             description: None,
         },
         runs: vec![
@@ -112,7 +113,10 @@ fn attenuation_rms_ratio_and_saturation() {
     assert!(v["runs"][0]["versus_open"].is_null());
     let damped = &v["runs"][1];
     let vs = &damped["versus_open"];
-    let att = vs["modes"][0]["attenuation_db"].as_f64().unwrap();
+    assert_eq!(vs["modes"][0]["excited"], true);
+    let att = vs["modes"][0]["attenuation"]["attenuation_db"]
+        .as_f64()
+        .unwrap();
     // Ten times the damping lowers the resonance peak by about 20 dB (less after Hann leakage).
     assert!(att > 10.0 && att < 25.0, "attenuation {att} dB");
     let ratio = vs["rms_ratio"].as_f64().unwrap();

@@ -65,6 +65,7 @@ fn runs_dir(name: &str) -> PathBuf {
             actuators: vec!["piezo1".into()],
             u_max: 200.0,
             modes_hz: vec![MODE_HZ],
+            excitation_hz: None,
             description: None,
         },
         runs: vec![

@@ -10,6 +10,14 @@
 //! [`evaluate_runs`] applies all of these to a whole runs directory ([`RunSet`]): the closed-loop
 //! FRF disturbance -> output of every run is a Welch H1 estimate (periodic Hann, overlap 2/3,
 //! constant detrend, one-sided density spectra as in `avc frf`), and the open run is the reference.
+//!
+//! **Only where the disturbance excites.** A closed/open FRF ratio at a frequency the disturbance
+//! does not drive is a ratio of two noise estimates (the saturation chirp, 6–25 Hz, says nothing
+//! about the 77 Hz mode). So [`evaluate_runs`] reports a mode's attenuation only for an *excited*
+//! mode ([`mode_excited`]: inside the manifest's `excitation_hz`, or, for runs whose manifest
+//! does not state the band, with a median open-loop coherence of at least
+//! [`MIN_MODE_COHERENCE`] over the mode's window) and computes the band RMS ratio and the
+//! amplifying bands over the excitation band ([`judged_band`]).
 
 use crate::runs::RunSet;
 use avc_ident::frf::Frf;
@@ -216,6 +224,117 @@ pub fn attenuation_per_mode(
         .collect()
 }
 
+/// Least median open-loop coherence over a mode's window for the mode to count as excited when
+/// the manifest states no excitation band. Uncorrelated signals give a coherence of about `1/K`
+/// with `K` averages (0.08 for 12); measured on the rig's open loop (window +-5 %), excited modes
+/// lie at 0.47–0.99 (the transient pulse and the 6–25 Hz sweep lowest: leakage of the 16 Hz mode)
+/// and modes outside a chirp's band at 0.05–0.08, so 0.25 separates the two with margin.
+pub const MIN_MODE_COHERENCE: f64 = 0.25;
+
+/// One manifest mode of a run, judged against what the disturbance excites.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct ModeResult {
+    /// The mode's nominal frequency (Hz).
+    pub freq_hz: f64,
+    /// Median open-loop coherence disturbance -> output over the mode's search window (NaN when
+    /// the open-loop FRF carries no coherence).
+    pub open_coherence: f64,
+    /// Whether the run excited the mode ([`mode_excited`]).
+    pub excited: bool,
+    /// [`attenuation_per_mode`] at the mode when excited; `None` (JSON null) otherwise.
+    pub attenuation: Option<ModeAttenuation>,
+}
+
+impl ModeResult {
+    /// The attenuation in dB of an excited mode.
+    pub fn attenuation_db(&self) -> Option<f64> {
+        self.attenuation.map(|a| a.attenuation_db)
+    }
+}
+
+/// Whether a mode at `freq_hz` was excited: inside `excitation_hz` (inclusive) when the band is
+/// known, else when `open_coherence >= MIN_MODE_COHERENCE`.
+pub fn mode_excited(freq_hz: f64, excitation_hz: Option<[f64; 2]>, open_coherence: f64) -> bool {
+    match excitation_hz {
+        Some([f0, f1]) => (f0..=f1).contains(&freq_hz),
+        None => open_coherence >= MIN_MODE_COHERENCE,
+    }
+}
+
+/// Median ordinary coherence of pair `ij` over the lines in `[lo, hi]` (NaN without any).
+fn median_coherence(frf: &Frf, ij: (usize, usize), lo: f64, hi: f64) -> f64 {
+    let Some(coh) = frf.coherence() else {
+        return f64::NAN;
+    };
+    let mut c: Vec<f64> = frf
+        .freqs_hz()
+        .iter()
+        .zip(coh)
+        .filter(|(f, g)| **f >= lo && **f <= hi && g[ij].is_finite())
+        .map(|(_, g)| g[ij])
+        .collect();
+    if c.is_empty() {
+        return f64::NAN;
+    }
+    c.sort_by(f64::total_cmp);
+    c[c.len() / 2]
+}
+
+/// Every mode of `modes_hz` with its open-loop coherence over `freq * (1 +- rel_window)`, whether
+/// it was excited ([`mode_excited`] with `excitation_hz`) and, for the excited ones, its
+/// [`attenuation_per_mode`].
+pub fn judge_modes(
+    open: &Frf,
+    closed: &Frf,
+    output: &str,
+    input: &str,
+    modes_hz: &[f64],
+    rel_window: f64,
+    excitation_hz: Option<[f64; 2]>,
+) -> Result<Vec<ModeResult>, EvalError> {
+    let io = channel(open, "open loop", output, input)?;
+    modes_hz
+        .iter()
+        .map(|&f| {
+            let open_coherence =
+                median_coherence(open, io, f * (1.0 - rel_window), f * (1.0 + rel_window));
+            let excited = mode_excited(f, excitation_hz, open_coherence);
+            let attenuation = if excited {
+                attenuation_per_mode(open, closed, output, input, &[f], rel_window)?.pop()
+            } else {
+                None
+            };
+            Ok(ModeResult {
+                freq_hz: f,
+                open_coherence,
+                excited,
+                attenuation,
+            })
+        })
+        .collect()
+}
+
+/// The band over which [`evaluate_runs`] compares closed and open loop: the excitation band
+/// clipped to the FRF band `frf_band_hz`, or the FRF band when the excitation is unknown; an
+/// error when the two do not overlap.
+pub fn judged_band(
+    frf_band_hz: (f64, f64),
+    excitation_hz: Option<[f64; 2]>,
+) -> Result<(f64, f64), EvalError> {
+    let (lo, hi) = match excitation_hz {
+        Some([f0, f1]) => (f0.max(frf_band_hz.0), f1.min(frf_band_hz.1)),
+        None => frf_band_hz,
+    };
+    if lo < hi {
+        Ok((lo, hi))
+    } else {
+        Err(EvalError::Empty(format!(
+            "the excitation band {excitation_hz:?} Hz lies outside the FRF band {:?} Hz",
+            frf_band_hz
+        )))
+    }
+}
+
 /// Broadband ratio `sqrt(sum |H_closed|^2 / sum |H_open|^2)` over the lines in `[fmin, fmax]`
 /// (the RMS response ratio to a flat-spectrum disturbance in that band). Both FRFs must share
 /// their frequency grid in the band.
@@ -246,20 +365,27 @@ pub fn band_rms_ratio(
     Ok((ec / eo).sqrt())
 }
 
-/// The frequency bands in which the closed loop amplifies the open loop by more than
-/// `threshold_db` (e.g. the spillover of a PID above 400 Hz): `(f_start, f_end, worst_db)`.
+/// The frequency bands within `band_hz` in which the closed loop amplifies the open loop by more
+/// than `threshold_db` (e.g. the spillover of a PID above 400 Hz): `(f_start, f_end, worst_db)`.
 pub fn amplification_bands(
     open: &Frf,
     closed: &Frf,
     output: &str,
     input: &str,
     threshold_db: f64,
+    band_hz: (f64, f64),
 ) -> Result<Vec<(f64, f64, f64)>, EvalError> {
     let io = channel(open, "open loop", output, input)?;
     let ic = channel(closed, "closed loop", output, input)?;
     let mut bands: Vec<(f64, f64, f64)> = Vec::new();
     let mut current: Option<(f64, f64, f64)> = None;
-    for ((f, ho), hc) in open.freqs_hz().iter().zip(open.h()).zip(closed.h()) {
+    for ((f, ho), hc) in open
+        .freqs_hz()
+        .iter()
+        .zip(open.h())
+        .zip(closed.h())
+        .filter(|((f, _), _)| **f >= band_hz.0 && **f <= band_hz.1)
+    {
         let (mo, mc) = (ho[io].norm(), hc[ic].norm());
         let db = if mo > 0.0 && mc > 0.0 {
             20.0 * (mc / mo).log10()
@@ -362,11 +488,12 @@ pub struct CoherenceSummary {
 pub struct VersusOpen {
     /// Time-domain output RMS divided by the open run's.
     pub rms_ratio: f64,
-    /// [`band_rms_ratio`] over the whole FRF band.
+    /// [`band_rms_ratio`] over [`Results::judged_band_hz`].
     pub band_rms_ratio: f64,
-    /// [`attenuation_per_mode`] at the manifest's modes.
-    pub modes: Vec<ModeAttenuation>,
-    /// [`amplification_bands`] above [`AnalyzeSettings::amplification_db`].
+    /// [`judge_modes`] at the manifest's modes.
+    pub modes: Vec<ModeResult>,
+    /// [`amplification_bands`] above [`AnalyzeSettings::amplification_db`] within
+    /// [`Results::judged_band_hz`].
     pub amplification_bands: Vec<AmplificationBand>,
 }
 
@@ -400,6 +527,10 @@ pub struct Results {
     pub averages: usize,
     /// The FRF band (first and last line), Hz.
     pub band_hz: (f64, f64),
+    /// The band the disturbance excites (the manifest's `excitation_hz`), Hz.
+    pub excitation_hz: Option<[f64; 2]>,
+    /// The band of the RMS ratio and the amplifying bands ([`judged_band`]), Hz.
+    pub judged_band_hz: (f64, f64),
     pub runs: Vec<RunResult>,
 }
 
@@ -441,7 +572,8 @@ pub fn welch_plan(shortest: usize, settings: &AnalyzeSettings) -> Result<WelchCo
 
 /// Evaluate every run of `set` (paper Section 4): output RMS, actuator saturation, observer error,
 /// closed-loop FRF disturbance -> output with coherence and, against the `open` run when the set
-/// has one, the RMS ratio, the attenuation per mode, the band RMS ratio and the amplifying bands.
+/// has one, the RMS ratio, the attenuation per excited mode, the band RMS ratio and the amplifying
+/// bands within the excitation band (module docs).
 pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results, EvalError> {
     let m = &set.manifest;
     let (first, shortest) = match (
@@ -467,6 +599,7 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
         .transpose()?;
     let f = frfs[0].frf.freqs_hz();
     let band_hz = (f[0], f[f.len() - 1]);
+    let judged_band_hz = judged_band(band_hz, m.excitation_hz)?;
     let runs = set
         .runs
         .iter()
@@ -496,16 +629,17 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
                         &est.frf,
                         &m.output,
                         &m.disturbance,
-                        band_hz.0,
-                        band_hz.1,
+                        judged_band_hz.0,
+                        judged_band_hz.1,
                     )?,
-                    modes: attenuation_per_mode(
+                    modes: judge_modes(
                         open_frf,
                         &est.frf,
                         &m.output,
                         &m.disturbance,
                         &m.modes_hz,
                         settings.mode_window,
+                        m.excitation_hz,
                     )?,
                     amplification_bands: amplification_bands(
                         open_frf,
@@ -513,6 +647,7 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
                         &m.output,
                         &m.disturbance,
                         settings.amplification_db,
+                        judged_band_hz,
                     )?
                     .into_iter()
                     .map(|(start_hz, end_hz, worst_db)| AmplificationBand {
@@ -545,6 +680,8 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
         df_hz: frfs[0].df_hz,
         averages: frfs.iter().map(|e| e.averages).min().unwrap_or(0),
         band_hz,
+        excitation_hz: m.excitation_hz,
+        judged_band_hz,
         runs,
     })
 }
@@ -670,7 +807,12 @@ mod tests {
             band_rms_ratio(&open, &open, "y", "d", 0.0, 500.0).unwrap(),
             1.0
         );
-        let amp = amplification_bands(&closed, &open, "y", "d", 3.0).unwrap();
+        let amp = amplification_bands(&closed, &open, "y", "d", 3.0, (0.0, 500.0)).unwrap();
+        assert!(
+            amplification_bands(&closed, &open, "y", "d", 3.0, (30.0, 500.0))
+                .unwrap()
+                .is_empty()
+        );
         assert_eq!(amp.len(), 1);
         assert!(amp[0].0 < 16.0 && amp[0].1 > 16.0 && amp[0].2 > 19.0);
         assert!(matches!(
@@ -681,6 +823,54 @@ mod tests {
             attenuation_per_mode(&open, &closed, "y", "d", &[900.0], 0.01),
             Err(EvalError::NoLinesNearMode { .. })
         ));
+    }
+
+    #[test]
+    fn a_mode_outside_the_excitation_gets_no_number() {
+        let f: Vec<f64> = (1..4000).map(|k| k as f64 * 0.125).collect();
+        // Coherence 0.95 below 40 Hz (excited), 0.05 above (noise only).
+        let coh: Vec<Mat<f64>> = f
+            .iter()
+            .map(|&x| Mat::from_fn(1, 1, |_, _| if x < 40.0 { 0.95 } else { 0.05 }))
+            .collect();
+        let with_coh = |frf: Frf| {
+            Frf::new(
+                frf.freqs_hz().to_vec(),
+                vec!["y".into()],
+                vec!["d".into()],
+                frf.h().to_vec(),
+                Some(coh.clone()),
+            )
+            .unwrap()
+        };
+        let open = with_coh(resonances(&f, &[(16.0, 0.01, 1.0), (77.0, 0.004, 0.2)]));
+        let closed = with_coh(resonances(&f, &[(16.0, 0.1, 1.0), (77.0, 0.04, 0.2)]));
+        let modes = [16.0, 77.0];
+        // The saturation chirp's band: only the 16 Hz mode is judged.
+        let band = Some([6.0, 25.0]);
+        let m = judge_modes(&open, &closed, "y", "d", &modes, 0.05, band).unwrap();
+        assert!(
+            m[0].excited && m[0].attenuation_db().unwrap() > 15.0,
+            "{:?}",
+            m[0]
+        );
+        assert!(!m[1].excited && m[1].attenuation.is_none(), "{:?}", m[1]);
+        assert!((m[1].open_coherence - 0.05).abs() < 1e-15);
+        // Without a band, the open-loop coherence decides, with the same outcome.
+        let m = judge_modes(&open, &closed, "y", "d", &modes, 0.05, None).unwrap();
+        assert!(m[0].attenuation.is_some() && m[1].attenuation.is_none());
+        // A wide band judges both; a mode beyond the FRF outside the band is no error.
+        let m = judge_modes(&open, &closed, "y", "d", &modes, 0.05, Some([0.0, 400.0])).unwrap();
+        assert!(m.iter().all(|r| r.attenuation.is_some()));
+        assert!(judge_modes(&open, &closed, "y", "d", &[900.0], 0.05, band).is_ok());
+        // The band of the ratios: the excitation within the FRF band.
+        assert_eq!(judged_band((0.125, 499.0), band).unwrap(), (6.0, 25.0));
+        assert_eq!(judged_band((0.125, 499.0), None).unwrap(), (0.125, 499.0));
+        assert_eq!(
+            judged_band((0.125, 499.0), Some([0.0, 800.0])).unwrap(),
+            (0.125, 499.0)
+        );
+        assert!(judged_band((0.125, 499.0), Some([600.0, 800.0])).is_err());
     }
 
     #[test]

@@ -28,6 +28,12 @@ pub struct Manifest {
     /// Natural frequencies (Hz) at which attenuation is reported.
     #[serde(default)]
     pub modes_hz: Vec<f64>,
+    /// The band the disturbance excites, `[f0, f1]` Hz (`avc simulate`: the scenario's, e.g.
+    /// `[6, 25]` for the saturation chirp). `avc analyze` judges attenuation per mode, the band
+    /// RMS ratio and the amplifying bands only inside it; without it, a mode counts as excited
+    /// by the open-loop coherence ([`crate::evaluate::mode_excited`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub excitation_hz: Option<[f64; 2]>,
     /// Free-form provenance (seed, design file, rig settings...).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
@@ -86,6 +92,13 @@ fn check(manifest: &Manifest, runs: &[(String, TimeRecord)], path: &Path) -> Res
             "u_max must be > 0 V, found {}",
             manifest.u_max
         )));
+    }
+    if let Some([f0, f1]) = manifest.excitation_hz {
+        if !(f0.is_finite() && f1.is_finite() && 0.0 <= f0 && f0 < f1) {
+            return Err(invalid(format!(
+                "excitation_hz must be [f0, f1] with 0 <= f0 < f1, found [{f0}, {f1}]"
+            )));
+        }
     }
     if manifest.controllers.is_empty() {
         return Err(invalid("the manifest lists no controllers".into()));
@@ -230,6 +243,7 @@ mod tests {
             actuators: vec!["piezo1".into(), "piezo2".into()],
             u_max: 200.0,
             modes_hz: vec![16.1],
+            excitation_hz: Some([0.0, 500.0]),
             description: None,
         };
         let set = RunSet {

@@ -83,7 +83,7 @@ fn mpc_attenuates_the_first_modes_on_random_noise() {
         let v = run.versus_open.as_ref().unwrap();
         for (k, want) in [(0, 20.0), (1, 2.0)] {
             assert!(
-                v.modes[k].attenuation_db > want,
+                v.modes[k].attenuation_db().is_some_and(|a| a > want),
                 "{} mode {}: {:?}",
                 run.controller,
                 k + 1,

@@ -9,7 +9,9 @@ use std::path::PathBuf;
 /// Evaluate the runs of one scenario (simulated or recorded): output RMS and its ratio to the
 /// open loop, saturation per actuator, observer error, closed-loop FRF disturbance -> output
 /// (Welch H1, Hann, overlap 2/3) with coherence, attenuation per mode, band RMS ratio and the
-/// bands where the closed loop amplifies.
+/// bands where the closed loop amplifies — the last three only where the disturbance excites
+/// (the manifest's `excitation_hz`; without it, modes with open-loop coherence >= 0.25; `-`
+/// and null elsewhere).
 ///
 /// Example: `avc analyze runs/random -o results/random.json --nperseg 16384`
 #[derive(clap::Args)]
@@ -60,7 +62,7 @@ pub fn run(a: Args) -> CmdResult {
 
 fn print_table(r: &Results) {
     println!(
-        "{}: {} -> {}, H1 nperseg {} ({} averages, df {} Hz), {:.1}..{:.1} Hz",
+        "{}: {} -> {}, H1 nperseg {} ({} averages, df {} Hz), {:.1}..{:.1} Hz; judged over {:.1}..{:.1} Hz{}",
         r.scenario,
         r.disturbance,
         r.output,
@@ -68,7 +70,14 @@ fn print_table(r: &Results) {
         r.averages,
         r.df_hz,
         r.band_hz.0,
-        r.band_hz.1
+        r.band_hz.1,
+        r.judged_band_hz.0,
+        r.judged_band_hz.1,
+        if r.excitation_hz.is_some() {
+            " (the excitation band)"
+        } else {
+            " (no excitation band in the manifest: modes judged by open-loop coherence)"
+        }
     );
     println!(
         "{:<12} {:>11} {:>9} {:>9} {:>9} {:>9} {:>6}  attenuation per mode (dB)",
@@ -87,7 +96,10 @@ fn print_table(r: &Results) {
                 format!("{:.4}", v.band_rms_ratio),
                 v.modes
                     .iter()
-                    .map(|m| format!("{:.1} Hz: {:+.1}", m.freq_hz, m.attenuation_db))
+                    .map(|m| match m.attenuation_db() {
+                        Some(db) => format!("{:.1} Hz: {db:+.1}", m.freq_hz),
+                        None => format!("{:.1} Hz: -", m.freq_hz),
+                    })
                     .collect::<Vec<_>>()
                     .join(", "),
             ),

@@ -80,7 +80,8 @@ pub enum ExperimentError {
 
 /// Simulate `scenario` on the rig's truth model for each controller of `kinds` (in that order)
 /// and collect the runs with their manifest (disturbance `shaker`, the design's output and
-/// actuators, `u_max` in actuator volts, `modes_hz` the truth's modes below 800 Hz).
+/// actuators, `u_max` in actuator volts, `modes_hz` the truth's modes below 800 Hz,
+/// `excitation_hz` the scenario's band).
 /// `progress(done, total)` is called after each controller. The baselines are tuned on first
 /// use ([`ExperimentContext::pid`], [`ExperimentContext::lqg`]).
 pub fn run_scenario(
@@ -153,6 +154,7 @@ pub fn run_scenario_for(
             actuators: setup.actuators.clone(),
             u_max: setup.u_max,
             modes_hz: ctx.modes_hz().to_vec(),
+            excitation_hz: Some(scenario.band_hz(1.0 / ctx.design().config.ts).into()),
             description: Some(description),
         },
         runs,

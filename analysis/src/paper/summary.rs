@@ -9,7 +9,8 @@
 //! **The paper's claims** ([`Claim`]) are each decided by a comparison of computed numbers, with
 //! the thresholds below; the evidence string shows the numbers compared:
 //! 1. MPC and MPC+DRC attenuate the first three modes: attenuation >= [`ATTENUATED_DB`] at each
-//!    (random scenario, closed-loop FRF peaks);
+//!    (random scenario, closed-loop FRF peaks; a mode the scenario does not excite has no
+//!    attenuation and fails the claim);
 //! 2. MPC+DRC attenuates more than MPC in the nominal band: its band RMS ratio over
 //!    [`NOMINAL_BAND_HZ`] is smaller than the MPC's and below 1 (random scenario);
 //! 3. PID leaves mode 2 nearly undamped (attenuation < [`NEARLY_UNDAMPED_DB`]) and is worse
@@ -126,11 +127,12 @@ pub struct BaselineSummary {
     pub amplitudes_n: Vec<(String, f64)>,
 }
 
-/// Attenuation of one mode, dB (positive = reduction).
+/// Attenuation of one mode, dB (positive = reduction); `None` (null, `-`) for a mode the
+/// scenario does not excite ([`crate::evaluate::mode_excited`]).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ModeDb {
     pub mode_hz: f64,
-    pub attenuation_db: f64,
+    pub attenuation_db: Option<f64>,
 }
 
 /// One controller in one scenario.
@@ -140,9 +142,10 @@ pub struct ControllerSummary {
     pub output_rms: f64,
     /// Output RMS over the open loop's (time domain).
     pub rms_ratio: Option<f64>,
-    /// Closed/open FRF energy ratio over the whole FRF band.
+    /// Closed/open FRF energy ratio over the scenario's excitation band
+    /// ([`ScenarioSummary::judged_band_hz`]).
     pub band_rms_ratio: Option<f64>,
-    /// The same over [`NOMINAL_BAND_HZ`].
+    /// The same over [`NOMINAL_BAND_HZ`], when the scenario excites all of it.
     pub nominal_band_rms_ratio: Option<f64>,
     pub attenuation: Vec<ModeDb>,
     /// Longest time at the limit over the actuators, s.
@@ -168,6 +171,8 @@ pub struct ScenarioSummary {
     pub duration_s: f64,
     pub frf_nperseg: usize,
     pub frf_averages: usize,
+    /// The band the FRF ratios are judged over: the excitation band within the FRF band, Hz.
+    pub judged_band_hz: (f64, f64),
     pub controllers: Vec<ControllerSummary>,
 }
 
@@ -323,8 +328,10 @@ fn controller_summary(o: &ScenarioOutcome, r: &RunResult) -> ControllerSummary {
             .find(|(c, _)| c == name)
             .map(|(_, e)| &e.frf)
     };
+    let (lo, hi) = o.results.judged_band_hz;
+    let excites_nominal = lo <= NOMINAL_BAND_HZ.0 && hi >= NOMINAL_BAND_HZ.1;
     let nominal = match (frf("open"), frf(&r.controller)) {
-        (Some(open), Some(closed)) if r.controller != "open" => band_rms_ratio(
+        (Some(open), Some(closed)) if r.controller != "open" && excites_nominal => band_rms_ratio(
             open,
             closed,
             &m.output,
@@ -365,7 +372,7 @@ fn controller_summary(o: &ScenarioOutcome, r: &RunResult) -> ControllerSummary {
                 .iter()
                 .map(|md| ModeDb {
                     mode_hz: sig(md.freq_hz),
-                    attenuation_db: sig(md.attenuation_db),
+                    attenuation_db: md.attenuation_db().map(sig),
                 })
                 .collect()
         }),
@@ -396,6 +403,7 @@ fn scenario_summary(o: &ScenarioOutcome) -> ScenarioSummary {
         duration_s: sig(len as f64 / r.fs_hz),
         frf_nperseg: r.nperseg,
         frf_averages: r.averages,
+        judged_band_hz: (sig(r.judged_band_hz.0), sig(r.judged_band_hz.1)),
         controllers: r
             .runs
             .iter()
@@ -421,7 +429,10 @@ fn fmt_db(c: &ControllerSummary, modes: usize) -> String {
     c.attenuation
         .iter()
         .take(modes)
-        .map(|m| format!("{:.1}", m.attenuation_db))
+        .map(|m| {
+            m.attenuation_db
+                .map_or_else(|| "-".into(), |db| format!("{db:.1}"))
+        })
         .collect::<Vec<_>>()
         .join(" / ")
 }
@@ -446,7 +457,7 @@ pub fn claims(scenarios: &[ScenarioSummary], u_max: f64) -> Vec<Claim> {
                     c.attenuation.len() >= 3
                         && c.attenuation[..3]
                             .iter()
-                            .all(|m| m.attenuation_db >= ATTENUATED_DB)
+                            .all(|m| m.attenuation_db.is_some_and(|db| db >= ATTENUATED_DB))
                 };
                 Claim {
                     claim: c1,
@@ -482,8 +493,12 @@ pub fn claims(scenarios: &[ScenarioSummary], u_max: f64) -> Vec<Claim> {
 
     let c3 = "PID leaves mode 2 nearly undamped and is worse than open loop somewhere above 400 Hz";
     out.push(match find(scenarios, "random", "pid") {
-        Some(p) if p.attenuation.len() >= 2 => {
-            let mode2 = p.attenuation[1].attenuation_db;
+        Some(p)
+            if p.attenuation
+                .get(1)
+                .is_some_and(|m| m.attenuation_db.is_some()) =>
+        {
+            let mode2 = p.attenuation[1].attenuation_db.unwrap_or(f64::NAN);
             Claim {
                 claim: c3,
                 reproduced: mode2 < NEARLY_UNDAMPED_DB && p.spillover_bands > 0,
@@ -691,6 +706,15 @@ impl Summary {
                 .join(", ")
         );
         let _ = writeln!(w, "## Scenarios\n");
+        let _ = writeln!(
+            w,
+            "Attenuation per mode (dB, positive = reduction) and the FRF ratios are judged only \
+             where the scenario's disturbance excites (`avc analyze`, the manifest's \
+             `excitation_hz`): `-` marks a mode outside the excited band, where the closed/open \
+             ratio would be a ratio of noise; the {}–{} Hz ratio is given for the scenarios that \
+             excite all of that band.\n",
+            NOMINAL_BAND_HZ.0, NOMINAL_BAND_HZ.1
+        );
         for sc in &self.scenarios {
             let modes: Vec<String> = sc
                 .controllers
@@ -705,12 +729,19 @@ impl Summary {
                 .unwrap_or_default();
             let _ = writeln!(
                 w,
-                "### {} ({} s at {} Hz; closed-loop FRF: {} samples per segment, {} averages)\n",
-                sc.scenario, sc.duration_s, sc.fs_hz, sc.frf_nperseg, sc.frf_averages
+                "### {} ({} s at {} Hz; closed-loop FRF: {} samples per segment, {} averages; \
+                 judged over the excited band {}–{} Hz)\n",
+                sc.scenario,
+                sc.duration_s,
+                sc.fs_hz,
+                sc.frf_nperseg,
+                sc.frf_averages,
+                sc.judged_band_hz.0,
+                sc.judged_band_hz.1
             );
             let _ = writeln!(
                 w,
-                "| controller | output RMS | RMS / open | FRF RMS / open (band) | FRF RMS / open ({}–{} Hz) | at limit (s) | max applied (V) | max command (V) | {} |",
+                "| controller | output RMS | RMS / open | FRF RMS / open (excited band) | FRF RMS / open ({}–{} Hz) | at limit (s) | max applied (V) | max command (V) | {} |",
                 NOMINAL_BAND_HZ.0,
                 NOMINAL_BAND_HZ.1,
                 modes.join(" | ")
@@ -722,7 +753,10 @@ impl Summary {
                 } else {
                     c.attenuation
                         .iter()
-                        .map(|m| format!("{:+.1}", m.attenuation_db))
+                        .map(|m| {
+                            m.attenuation_db
+                                .map_or_else(|| "-".into(), |db| format!("{db:+.1}"))
+                        })
                         .collect()
                 };
                 let _ = writeln!(
