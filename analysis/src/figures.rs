@@ -164,6 +164,22 @@ pub struct TimePanel<'a> {
     pub limit: Option<(f64, &'a str)>,
 }
 
+/// One stacked panel of an [`xy_figure`], with its own axes.
+#[derive(Clone, Debug)]
+pub struct XyPanel<'a> {
+    /// Panel title, e.g. `"(a) zoom on the first mode"`.
+    pub title: Option<&'a str>,
+    /// Horizontal axis label with unit and its scale.
+    pub xlabel: &'a str,
+    pub xscale: Scale,
+    /// Vertical axis label with unit and its scale.
+    pub ylabel: &'a str,
+    pub yscale: Scale,
+    pub curves: Vec<Curve<'a>>,
+    /// Positions of unlabelled vertical guide lines (e.g. the modes), in data units.
+    pub vlines: Vec<f64>,
+}
+
 /// A named set of discrete-time poles.
 #[derive(Clone, Copy, Debug)]
 pub struct PoleSet<'a> {
@@ -1179,6 +1195,39 @@ pub fn time_figure(title: &str, panels: &[TimePanel]) -> Result<Figure, FigureEr
         }
         rows.push(Row {
             height: if last { 320 } else { 290 },
+            panels: vec![p],
+        });
+    }
+    Ok(Figure {
+        title: Some(title.to_string()),
+        width: 1200,
+        rows,
+    })
+}
+
+/// Stacked panels of curves `y(x)`, each with its own axes (e.g. a zoomed time window above a
+/// statistic against frequency): the styles as given, the horizontal range the data's, the
+/// vertical one padded. Non-positive values on a logarithmic axis are left out.
+pub fn xy_figure(title: &str, panels: &[XyPanel]) -> Result<Figure, FigureError> {
+    if panels.is_empty() || panels.iter().any(|p| p.curves.is_empty()) {
+        return Err(FigureError::NoData(format!("{title}: figure")));
+    }
+    let mut rows = Vec::with_capacity(panels.len());
+    for xp in panels {
+        let mut p = Panel::new(
+            xp.title,
+            Axis::new(Some(xp.xlabel), xp.xscale, Extent::Tight),
+            Axis::new(Some(xp.ylabel), xp.yscale, Extent::Padded),
+        );
+        for c in &xp.curves {
+            check_len(c.name, c.x.len(), c.y.len())?;
+            p.add(Some(c.name), c.style, Mark::Line, c.x, c.y);
+        }
+        for &at in &xp.vlines {
+            p.guide(false, at, None);
+        }
+        rows.push(Row {
+            height: 360,
             panels: vec![p],
         });
     }

@@ -110,32 +110,41 @@ impl Scenario {
         }
     }
 
+    /// The sweep of a swept scenario (`chirp`, `saturation`: linear over its band, sweeping
+    /// over the whole run) with peak `amplitude`; `None` for the others.
+    pub fn chirp(self, fs_hz: f64, amplitude: f64) -> Option<Chirp> {
+        let (f0, f1) = self.band_hz(fs_hz);
+        matches!(self, Scenario::Chirp | Scenario::Saturation).then_some(Chirp {
+            f0,
+            f1,
+            amplitude,
+            sweep: Sweep::Linear,
+        })
+    }
+
     /// The shaker force (N) on `grid`, with amplitude `amplitude` (peak for the pulse and the
     /// chirps, RMS for the noise).
     pub fn disturbance(self, grid: &SampleGrid, amplitude: f64) -> Result<Vec<f64>, SignalError> {
+        if let Some(chirp) = self.chirp(grid.fs(), amplitude) {
+            return chirp.sample(grid);
+        }
         let (f0, f1) = self.band_hz(grid.fs());
-        match self {
-            Scenario::Pulse => PulseTrain {
+        if self == Scenario::Pulse {
+            PulseTrain {
                 period: 5.0,
                 duty: 0.5,
                 amplitude,
                 delay: 0.5,
             }
-            .sample(grid),
-            Scenario::Chirp | Scenario::Saturation => Chirp {
-                f0,
-                f1,
-                amplitude,
-                sweep: Sweep::Linear,
-            }
-            .sample(grid),
-            Scenario::Random => BandNoise {
+            .sample(grid)
+        } else {
+            BandNoise {
                 f0,
                 f1,
                 rms: amplitude,
                 seed: RANDOM_SEED,
             }
-            .sample(grid),
+            .sample(grid)
         }
     }
 }

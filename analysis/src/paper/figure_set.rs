@@ -75,7 +75,7 @@ pub const FIGURES: [FigureSpec; 19] = [
     spec("fig10_chirp_efforts", "Fig. 10: control efforts, chirp"),
     spec(
         "fig11_chirp_estimation_error",
-        "Fig. 11: disturbance estimation error d - d_hat, chirp",
+        "Fig. 11: RLS disturbance estimate d_hat vs d, chirp",
     ),
     spec(
         "fig12_closed_loop_frf",

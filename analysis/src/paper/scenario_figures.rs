@@ -9,11 +9,13 @@
 //! (a controller without an observer), are left out of a figure.
 
 use crate::evaluate::OBSERVER_ERROR_CHANNEL;
+use crate::experiments::Scenario;
 use crate::figures::{
-    coherence_figure, frf_figure, time_figure, Curve, Dash, Figure, FigureError, FrfCurve,
-    FrfPanel, Scale, Style, TimePanel,
+    coherence_figure, frf_figure, time_figure, xy_figure, Curve, Dash, Figure, FigureError,
+    FrfCurve, FrfPanel, Scale, Style, TimePanel, XyPanel,
 };
 use crate::runs::RunSet;
+use crate::signals::Chirp;
 use avc_ident::record::TimeRecord;
 use avc_ident::spectral::FrfEstimate;
 use num_complex::Complex64;
@@ -233,28 +235,222 @@ pub fn observer_error_figure(
     )
 }
 
-/// The disturbance estimation error `d - d_hat` of the runs with a disturbance estimate
-/// (paper Fig. 11).
+/// Length of the windows of the estimation figure's RMS panel, s.
+pub const ESTIMATE_RMS_WINDOW_S: f64 = 0.2;
+
+/// The linear sweep behind `set` when its manifest names a swept scenario of `avc simulate`
+/// (`chirp`, `saturation`) with that scenario's band as `excitation_hz` (so a user's recorded
+/// runs that only share a name are not taken for it).
+fn sweep_of(set: &RunSet) -> Option<Chirp> {
+    let fs = set.runs.first()?.1.fs_hz();
+    let scenario: Scenario = set.manifest.scenario.parse().ok()?;
+    let chirp = scenario.chirp(fs, 1.0)?;
+    (set.manifest.excitation_hz == Some([chirp.f0, chirp.f1])).then_some(chirp)
+}
+
+/// The zoom window of [`estimation_error_figure`] when none is given: four periods either side
+/// of the moment a sweep crosses the first manifest mode inside its band (its centre without
+/// one); without a sweep, 1 s from 0.1 s before the disturbance first reaches 1 % of its peak.
+fn estimate_zoom(set: &RunSet, rec: &TimeRecord) -> Option<(f64, f64)> {
+    let t_end = rec.t0_s() + rec.len() as f64 / rec.fs_hz();
+    let (a, b) = match sweep_of(set) {
+        Some(c) => {
+            let f = set
+                .manifest
+                .modes_hz
+                .iter()
+                .copied()
+                .find(|f| (c.f0..=c.f1).contains(f))
+                .unwrap_or(0.5 * (c.f0 + c.f1));
+            let t = rec.t0_s() + (f - c.f0) / (c.f1 - c.f0) * (t_end - rec.t0_s());
+            (t - 4.0 / f, t + 4.0 / f)
+        }
+        None => {
+            let d = rec.channel(&set.manifest.disturbance).ok()?;
+            let peak = d.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let k = d.iter().position(|v| v.abs() >= 0.01 * peak)?;
+            let t = rec.t0_s() + k as f64 / rec.fs_hz() - 0.1;
+            (t, t + 1.0)
+        }
+    };
+    Some((a.max(rec.t0_s()), b.min(t_end)))
+}
+
+/// A named, styled curve `(x, y)` of a figure being built.
+type Owned = (String, Style, (Vec<f64>, Vec<f64>));
+
+fn curves(v: &[Owned]) -> Vec<Curve<'_>> {
+    v.iter()
+        .map(|(name, style, (x, y))| Curve {
+            name,
+            style: *style,
+            x,
+            y,
+        })
+        .collect()
+}
+
+/// RMS of `x` over consecutive windows of `n` samples (a shorter tail dropped): the window
+/// centres' times and the values.
+fn windowed_rms(rec: &TimeRecord, x: &[f64], n: usize) -> (Vec<f64>, Vec<f64>) {
+    x.chunks_exact(n.max(1))
+        .enumerate()
+        .map(|(i, w)| {
+            let t = rec.t0_s() + (i as f64 + 0.5) * n as f64 / rec.fs_hz();
+            (t, (w.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt())
+        })
+        .unzip()
+}
+
+/// How well the disturbance estimate `d_hat` of the runs that record one follows the
+/// disturbance `d` (paper Fig. 11): (a) `d` and each `d_hat` over a short `zoom` window
+/// (default [`estimate_zoom`]: around the first mode crossing of a chirp); (b) the RMS of `d`,
+/// of each estimation error `d - d_hat` and of each `d_hat` over windows of
+/// [`ESTIMATE_RMS_WINDOW_S`], against the sweep's instantaneous frequency (logarithmic) for a
+/// chirp of `avc simulate` ([`sweep_of`]), against time otherwise. An estimator that follows
+/// `d` keeps the error well below `d`; an error as large as `d` means `d_hat` removes nothing.
 pub fn estimation_error_figure(
     title: &str,
     set: &RunSet,
     controllers: &[&str],
-    window: Option<(f64, f64)>,
+    zoom: Option<(f64, f64)>,
 ) -> Result<Figure, FigureError> {
-    let d = &set.manifest.disturbance;
-    let traces = Traces::collect(set, controllers, |r| {
-        let (t, dhat) = windowed(r, DISTURBANCE_ESTIMATE_CHANNEL, window)?;
-        let (_, dist) = windowed(r, d, window)?;
-        Some((t, dist.iter().zip(&dhat).map(|(a, b)| a - b).collect()))
-    });
-    let label = unit_label(d, "Estimation error");
-    time_figure(
+    let dname = &set.manifest.disturbance;
+    let runs: Vec<(usize, &str, &TimeRecord)> = selected(set, controllers)
+        .into_iter()
+        .filter(|(_, _, r)| windowed(r, DISTURBANCE_ESTIMATE_CHANNEL, None).is_some())
+        .collect();
+    let no_data = || {
+        FigureError::NoData(format!(
+            "{title}: no run with `{DISTURBANCE_ESTIMATE_CHANNEL}`"
+        ))
+    };
+    let (_, _, first) = runs.first().copied().ok_or_else(no_data)?;
+    let d = first
+        .channel(dname)
+        .map_err(|_| FigureError::NoData(format!("{title}: no channel `{dname}`")))?;
+    let zoom = zoom.or_else(|| estimate_zoom(set, first));
+    let reference = |width| Style {
+        rgb: (150, 150, 150),
+        dash: Dash::Solid,
+        width,
+    };
+    let style = |i: usize, name: &str, dash: Dash| Style {
+        dash,
+        width: 2,
+        ..controller_style(name, i)
+    };
+    // (a) d and d_hat in the zoom window
+    let (tz, dz) = windowed(first, dname, zoom).ok_or_else(no_data)?;
+    let mut zoomed: Vec<Owned> = vec![(format!("d ({dname})"), reference(3), (tz, dz))];
+    for &(i, name, rec) in &runs {
+        if let Some(w) = windowed(rec, DISTURBANCE_ESTIMATE_CHANNEL, zoom) {
+            zoomed.push((
+                format!("d_hat, {}", controller_label(name)),
+                style(i, name, Dash::Solid),
+                w,
+            ));
+        }
+    }
+    // (b) RMS per window
+    let n = (ESTIMATE_RMS_WINDOW_S * first.fs_hz()).round() as usize;
+    let sweep = sweep_of(set);
+    let record_s = first.len() as f64 / first.fs_hz();
+    let abscissa = |t: Vec<f64>| match sweep {
+        Some(c) => t
+            .iter()
+            .map(|t| c.frequency(t - first.t0_s(), record_s))
+            .collect(),
+        None => t,
+    };
+    let (t, rd) = windowed_rms(first, d, n);
+    let mut rms: Vec<Owned> = vec![(format!("d ({dname})"), reference(6), (abscissa(t), rd))];
+    for &(i, name, rec) in &runs {
+        let (Ok(dd), Ok(dh)) = (
+            rec.channel(dname),
+            rec.channel(DISTURBANCE_ESTIMATE_CHANNEL),
+        ) else {
+            continue;
+        };
+        let err: Vec<f64> = dd.iter().zip(dh).map(|(a, b)| a - b).collect();
+        let label = controller_label(name);
+        let (t, re) = windowed_rms(rec, &err, n);
+        rms.push((
+            format!("d - d_hat, {label}"),
+            style(i, name, Dash::Solid),
+            (abscissa(t), re),
+        ));
+        let (t, rh) = windowed_rms(rec, dh, n);
+        rms.push((
+            format!("d_hat, {label}"),
+            style(i, name, Dash::Long),
+            (abscissa(t), rh),
+        ));
+    }
+    let (za, zb) = zoom.unwrap_or((first.t0_s(), first.t0_s() + record_s));
+    let title_a = match sweep {
+        Some(c) => format!(
+            "(a) d and d_hat, {za:.2}–{zb:.2} s: the sweep at {:.1}–{:.1} Hz",
+            c.frequency(za - first.t0_s(), record_s),
+            c.frequency(zb - first.t0_s(), record_s)
+        ),
+        None => format!("(a) d and d_hat, {za:.2}–{zb:.2} s"),
+    };
+    let modes: Vec<f64> = match sweep {
+        Some(c) => set
+            .manifest
+            .modes_hz
+            .iter()
+            .copied()
+            .filter(|f| (c.f0..=c.f1).contains(f))
+            .collect(),
+        None => Vec::new(),
+    };
+    let title_b = if sweep.is_none() {
+        format!("(b) RMS over {ESTIMATE_RMS_WINDOW_S} s windows")
+    } else {
+        format!(
+            "(b) RMS over {ESTIMATE_RMS_WINDOW_S} s windows against the sweep's frequency \
+             (dashed lines: the modes, {} Hz)",
+            modes
+                .iter()
+                .map(|f| format!("{f:.1}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    let ylabel_a = unit_label(dname, "Force");
+    let ylabel_b = unit_label(dname, "RMS");
+    xy_figure(
         title,
-        &[TimePanel {
-            ylabel: &label,
-            curves: traces.curves(),
-            limit: None,
-        }],
+        &[
+            XyPanel {
+                title: Some(&title_a),
+                xlabel: "Time (s)",
+                xscale: Scale::Linear,
+                ylabel: &ylabel_a,
+                yscale: Scale::Linear,
+                curves: curves(&zoomed),
+                vlines: Vec::new(),
+            },
+            XyPanel {
+                title: Some(&title_b),
+                xlabel: if sweep.is_some() {
+                    "Instantaneous frequency of the chirp (Hz)"
+                } else {
+                    "Time (s)"
+                },
+                xscale: if sweep.is_some() {
+                    Scale::Log
+                } else {
+                    Scale::Linear
+                },
+                ylabel: &ylabel_b,
+                yscale: Scale::Log,
+                curves: curves(&rms),
+                vlines: modes,
+            },
+        ],
     )
 }
 
