@@ -52,6 +52,9 @@ pub fn run(a: Args) -> CmdResult {
     };
     let results =
         evaluate_runs(&set, &settings).map_err(|e| format!("{}: {e}", a.runs_dir.display()))?;
+    if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
     let mut json = serde_json::to_string_pretty(&results)?;
     json.push('\n');
     avc_ident::fsio::write_atomic(&a.out, json.as_bytes())?;

@@ -3,7 +3,7 @@
 use super::input::{FormatArg, MatArgs};
 use super::CmdResult;
 use avc_analysis::evaluate::AnalyzeSettings;
-use avc_analysis::paper::scenario_figures::write_report;
+use avc_analysis::paper::scenario_figures::{default_window, write_report};
 use avc_analysis::runs::read_runs;
 use std::path::PathBuf;
 
@@ -26,14 +26,17 @@ pub struct Args {
     format: FormatArg,
     #[command(flatten)]
     mat: MatArgs,
-    /// Time window of the time-domain figures, `START:END` in seconds (default: all).
+    /// Time window of the time-domain figures, `START:END` in seconds (default: for the runs of
+    /// an `avc simulate` scenario the paper's window — pulse 0.3:2, saturation 4:7, random 10:11,
+    /// the whole chirp —, else the whole record).
     #[arg(long, value_parser = parse_window)]
     window: Option<(f64, f64)>,
     /// Welch segment length of the FRFs (default: the largest power of two giving 8 averages).
     #[arg(long)]
     nperseg: Option<usize>,
-    /// Highest frequency of the FRF figures, Hz (default: the Nyquist frequency). Above the
-    /// disturbance's band the estimates are noise.
+    /// Highest frequency of the FRF figures, Hz (default: the upper end of the manifest's
+    /// `excitation_hz`, else the Nyquist frequency). Above the disturbance's band the estimates
+    /// are noise.
     #[arg(long)]
     fmax: Option<f64>,
     /// Output directory.
@@ -79,8 +82,13 @@ pub fn run(a: Args) -> CmdResult {
         .runs
         .first()
         .map_or(f64::INFINITY, |(_, r)| 0.5 * r.fs_hz());
-    let fmax = a.fmax.unwrap_or(nyquist);
-    let files = write_report(&set, &settings, a.window, fmax, &a.out)
+    let fmax = a.fmax.unwrap_or_else(|| {
+        set.manifest
+            .excitation_hz
+            .map_or(nyquist, |[_, f1]| f1.min(nyquist))
+    });
+    let window = a.window.or_else(|| default_window(&set));
+    let files = write_report(&set, &settings, window, fmax, &a.out)
         .map_err(|e| format!("{}: {e}", a.runs.display()))?;
     for f in &files {
         println!("wrote {}", f.display());

@@ -8,7 +8,7 @@
 //! estimate is noise). Channels the runs do not have, or hold only NaN
 //! (a controller without an observer), are left out of a figure.
 
-use crate::evaluate::OBSERVER_ERROR_CHANNEL;
+use crate::evaluate::{OBSERVER_ERROR_CHANNEL, OPEN_LOOP};
 use crate::experiments::Scenario;
 use crate::figures::{
     coherence_figure, frf_figure, time_figure, xy_figure, Curve, Dash, Figure, FigureError,
@@ -93,6 +93,32 @@ fn selected<'a>(set: &'a RunSet, controllers: &[&str]) -> Vec<(usize, &'a str, &
         .collect()
 }
 
+/// Two time curves closer than this fraction of the largest |value| (two FRF magnitudes closer
+/// than [`COINCIDENT_DB`]) everywhere are drawn on top of each other, less than a pixel apart.
+pub const COINCIDENT_FRACTION: f64 = 0.005;
+/// See [`COINCIDENT_FRACTION`], dB.
+pub const COINCIDENT_DB: f64 = 0.5;
+
+/// Name in the legend the curves hidden under a later one: curve `j` whose samples all lie
+/// within `tol` of an earlier curve `i` (same length, finite samples compared) gets
+/// ` (= <label i> here)`, so that a reader knows the earlier curve lies underneath (e.g. the MPC
+/// and the MPC with the paper's saturation handling, identical in the linear range).
+fn mark_coincident(labels: &mut [String], values: &[&[f64]], tol: f64) {
+    let same = |a: &[f64], b: &[f64]| {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .all(|(x, y)| (x - y).abs() <= tol)
+    };
+    for j in 1..values.len() {
+        if let Some(i) = (0..j).find(|&i| same(values[i], values[j])) {
+            let under = labels[i].clone();
+            labels[j].push_str(&format!(" (= {under} here)"));
+        }
+    }
+}
+
 /// One signal of several runs against time.
 struct Traces {
     labels: Vec<String>,
@@ -118,6 +144,13 @@ impl Traces {
                 t.data.push(d);
             }
         }
+        let ys: Vec<&[f64]> = t.data.iter().map(|(_, y)| y.as_slice()).collect();
+        let peak = ys
+            .iter()
+            .flat_map(|y| y.iter())
+            .filter(|v| v.is_finite())
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
+        mark_coincident(&mut t.labels, &ys, COINCIDENT_FRACTION * peak);
         t
     }
 
@@ -154,6 +187,34 @@ pub fn response_figure(
             limit: None,
         }],
     )
+}
+
+/// The measured output of each selected run in its own panel, over the open loop's (when the
+/// set has an `open` run): legible with many controllers, whose curves would hide each other
+/// in one panel (`avc report`).
+pub fn response_panels_figure(
+    title: &str,
+    set: &RunSet,
+    controllers: &[&str],
+    window: Option<(f64, f64)>,
+) -> Result<Figure, FigureError> {
+    let out = &set.manifest.output;
+    let label = unit_label(out, "Output");
+    let traces: Vec<Traces> = controllers
+        .iter()
+        .filter(|c| **c != OPEN_LOOP)
+        .map(|c| Traces::collect(set, &[OPEN_LOOP, c], |r| windowed(r, out, window)))
+        .filter(|t| !t.data.is_empty())
+        .collect();
+    let panels: Vec<TimePanel> = traces
+        .iter()
+        .map(|t| TimePanel {
+            ylabel: &label,
+            curves: t.curves(),
+            limit: None,
+        })
+        .collect();
+    time_figure(title, &panels)
 }
 
 /// One panel per actuator of the channel `channel(actuator)`, with the `+-u_max` limit.
@@ -238,14 +299,37 @@ pub fn observer_error_figure(
 /// Length of the windows of the estimation figure's RMS panel, s.
 pub const ESTIMATE_RMS_WINDOW_S: f64 = 0.2;
 
-/// The linear sweep behind `set` when its manifest names a swept scenario of `avc simulate`
-/// (`chirp`, `saturation`) with that scenario's band as `excitation_hz` (so a user's recorded
-/// runs that only share a name are not taken for it).
-fn sweep_of(set: &RunSet) -> Option<Chirp> {
+/// The scenario of `avc simulate` behind `set`: its manifest names one and states that
+/// scenario's band as `excitation_hz` (so a user's recorded runs that only share a name are not
+/// taken for it).
+fn simulated_scenario(set: &RunSet) -> Option<Scenario> {
     let fs = set.runs.first()?.1.fs_hz();
     let scenario: Scenario = set.manifest.scenario.parse().ok()?;
-    let chirp = scenario.chirp(fs, 1.0)?;
-    (set.manifest.excitation_hz == Some([chirp.f0, chirp.f1])).then_some(chirp)
+    (set.manifest.excitation_hz == Some(scenario.band_hz(fs).into())).then_some(scenario)
+}
+
+/// The linear sweep behind `set` when it holds a swept scenario of `avc simulate` (`chirp`,
+/// `saturation`; [`simulated_scenario`]).
+fn sweep_of(set: &RunSet) -> Option<Chirp> {
+    let fs = set.runs.first()?.1.fs_hz();
+    simulated_scenario(set)?.chirp(fs, 1.0)
+}
+
+/// Window of the random scenario's time figures in `avc report`: one second, s.
+pub const RANDOM_WINDOW: (f64, f64) = (10.0, 11.0);
+
+/// The time window `avc report` shows when none is given: for the runs of an `avc simulate`
+/// scenario the paper figures' window (pulse [`super::figure_set::PULSE_WINDOW`], saturation
+/// [`super::figure_set::SATURATION_WINDOW`]), one second of the random test
+/// ([`RANDOM_WINDOW`]) and the whole chirp; the whole record for other runs.
+pub fn default_window(set: &RunSet) -> Option<(f64, f64)> {
+    use super::figure_set::{PULSE_WINDOW, SATURATION_WINDOW};
+    match simulated_scenario(set)? {
+        Scenario::Pulse => Some(PULSE_WINDOW),
+        Scenario::Saturation => Some(SATURATION_WINDOW),
+        Scenario::Random => Some(RANDOM_WINDOW),
+        Scenario::Chirp => None,
+    }
 }
 
 /// The zoom window of [`estimation_error_figure`] when none is given: four periods either side
@@ -511,6 +595,12 @@ impl Responses {
             );
             r.coh.push(coh);
         }
+        let db: Vec<Vec<f64>> =
+            r.h.iter()
+                .map(|h| h.iter().map(|v| 20.0 * v.norm().log10()).collect())
+                .collect();
+        let db: Vec<&[f64]> = db.iter().map(Vec::as_slice).collect();
+        mark_coincident(&mut r.labels, &db, COINCIDENT_DB);
         r
     }
 
@@ -671,7 +761,12 @@ pub fn write_report(
     let mut figs: Vec<(&'static str, Result<Figure, FigureError>)> = vec![
         (
             "response",
-            response_figure(&title("output"), set, &names, window),
+            response_panels_figure(
+                &title("output (each controller over the open loop)"),
+                set,
+                &names,
+                window,
+            ),
         ),
         (
             "efforts",
@@ -704,7 +799,7 @@ pub fn write_report(
         figs.push((
             "estimation_error",
             estimation_error_figure(
-                &title("disturbance estimation error"),
+                &title("disturbance estimate d_hat vs d"),
                 set,
                 &controlled,
                 window,
