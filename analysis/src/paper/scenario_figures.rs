@@ -246,6 +246,57 @@ fn actuator_figure(
     time_figure(title, &panels)
 }
 
+/// One panel per selected run with every actuator's `channel(actuator)` and the `+-u_max`
+/// limit, the first actuator in the controller's colour, the others grey (`avc report`: the
+/// full-voltage chatter of one controller would hide the others in a shared panel).
+fn actuator_panels_figure(
+    title: &str,
+    set: &RunSet,
+    controllers: &[&str],
+    window: Option<(f64, f64)>,
+    channel: impl Fn(&str) -> String,
+    what: &str,
+) -> Result<Figure, FigureError> {
+    let m = &set.manifest;
+    let grey = [(90, 90, 90), (170, 170, 170)];
+    let traces: Vec<Traces> = selected(set, controllers)
+        .into_iter()
+        .filter_map(|(i, name, rec)| {
+            let mut t = Traces {
+                labels: Vec::new(),
+                styles: Vec::new(),
+                data: Vec::new(),
+            };
+            for (k, a) in m.actuators.iter().enumerate() {
+                if let Some(d) = windowed(rec, &channel(a), window) {
+                    let base = controller_style(name, i);
+                    t.labels.push(format!("{}: {a}", controller_label(name)));
+                    t.styles.push(match k {
+                        0 => base,
+                        k => Style {
+                            rgb: grey[(k - 1) % grey.len()],
+                            ..base
+                        },
+                    });
+                    t.data.push(d);
+                }
+            }
+            (!t.data.is_empty()).then_some(t)
+        })
+        .collect();
+    let label = format!("{what} (V)");
+    let limit = format!("±{} V limit", m.u_max);
+    let panels: Vec<TimePanel> = traces
+        .iter()
+        .map(|t| TimePanel {
+            ylabel: &label,
+            curves: t.curves(),
+            limit: Some((m.u_max, &limit)),
+        })
+        .collect();
+    time_figure(title, &panels)
+}
+
 /// The voltage applied to each actuator (one panel each) with the `+-u_max` limit (paper
 /// Figs. 7, 10, 16).
 pub fn efforts_figure(
@@ -770,7 +821,14 @@ pub fn write_report(
         ),
         (
             "efforts",
-            efforts_figure(&title("applied actuator voltage"), set, &controlled, window),
+            actuator_panels_figure(
+                &title("applied actuator voltage"),
+                set,
+                &controlled,
+                window,
+                str::to_string,
+                "Voltage",
+            ),
         ),
     ];
     let first_cmd = m
@@ -781,11 +839,13 @@ pub fn write_report(
     if has_channel(set, &first_cmd) {
         figs.push((
             "commands",
-            commands_figure(
+            actuator_panels_figure(
                 &title("commands before the limit"),
                 set,
                 &controlled,
                 window,
+                |a| format!("{a}{COMMAND_SUFFIX}"),
+                "Command",
             ),
         ));
     }
