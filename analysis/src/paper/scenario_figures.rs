@@ -4,8 +4,8 @@
 //!
 //! Each controller keeps one colour in every figure ([`controller_style`]); the time figures
 //! show the window `[t0, t1]` given (the whole record when `None`), the frequency figures the
-//! lines from [`FMIN_HZ`] to the `fmax_hz` given (logarithmic axis; above the excited band an
-//! estimate is noise). Channels the runs do not have, or hold only NaN
+//! lines from [`FMIN_HZ`] (or the lower end of the manifest's `excitation_hz`, when higher) to
+//! the `fmax_hz` given (logarithmic axis; outside the excited band an estimate is noise). Channels the runs do not have, or hold only NaN
 //! (a controller without an observer), are left out of a figure.
 
 use crate::evaluate::{OBSERVER_ERROR_CHANNEL, OPEN_LOOP};
@@ -589,7 +589,8 @@ pub fn estimation_error_figure(
     )
 }
 
-/// Responses of one channel pair of several estimates, from [`FMIN_HZ`] on.
+/// Responses of one channel pair of several estimates, from [`FMIN_HZ`] (or the excitation
+/// band's lower end) on.
 struct Responses {
     labels: Vec<String>,
     styles: Vec<Style>,
@@ -607,6 +608,11 @@ impl Responses {
         fmax_hz: f64,
         min_coherence: f64,
     ) -> Self {
+        // below the excitation band the estimates are noise
+        let fmin_hz = set
+            .manifest
+            .excitation_hz
+            .map_or(FMIN_HZ, |[f0, _]| f0.max(FMIN_HZ));
         let mut r = Responses {
             labels: Vec::new(),
             styles: Vec::new(),
@@ -620,7 +626,7 @@ impl Responses {
             };
             let f = est.frf.freqs_hz();
             let keep: Vec<usize> = (0..f.len())
-                .filter(|&k| f[k] >= FMIN_HZ && f[k] <= fmax_hz)
+                .filter(|&k| f[k] >= fmin_hz && f[k] <= fmax_hz)
                 .collect();
             r.labels.push(controller_label(name));
             r.styles.push(Style {
