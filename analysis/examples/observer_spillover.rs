@@ -43,7 +43,10 @@ fn main() {
         let modes: Vec<String> = v
             .modes
             .iter()
-            .map(|m| format!("{:.1}", m.attenuation_db))
+            .map(|m| {
+                m.attenuation_db()
+                    .map_or("-".into(), |db| format!("{db:.1}"))
+            })
             .collect();
         let peak = r
             .actuators
