@@ -143,7 +143,7 @@ pub struct ModeAttenuation {
     /// Frequency and magnitude of the open-loop peak in the window.
     pub open_peak_hz: f64,
     pub open_peak: f64,
-    /// Frequency and magnitude of the closed-loop peak in the window (it may have moved).
+    /// Frequency and magnitude of the closed-loop peak in the mode's basin (it may have moved).
     pub closed_peak_hz: f64,
     pub closed_peak: f64,
     /// `20 log10(open_peak / closed_peak)`: positive = attenuation.
@@ -194,8 +194,67 @@ fn peak(
         })
 }
 
-/// Attenuation of each mode: the peak of `|H_output/input|` within `freq * (1 +- rel_window)`
-/// in the open- and the closed-loop FRF (each searched separately: feedback moves peaks).
+/// Largest closed-loop |H_ij| over the lines in `[lo, hi]` whose coherence is at least
+/// [`MIN_MODE_COHERENCE`] (an estimate there is a response, not the noise over a vanishing
+/// excitation, as at the end of a chirp's band); all lines of the range when none is (or the
+/// FRF carries no coherence).
+fn coherent_peak(
+    frf: &Frf,
+    ij: (usize, usize),
+    freq_hz: f64,
+    lo: f64,
+    hi: f64,
+) -> Result<(f64, f64), EvalError> {
+    if let Some(coh) = frf.coherence() {
+        let best = frf
+            .freqs_hz()
+            .iter()
+            .zip(frf.h())
+            .zip(coh)
+            .filter(|((f, _), g)| **f >= lo && **f <= hi && g[ij] >= MIN_MODE_COHERENCE)
+            .map(|((f, h), _)| (*f, h[ij].norm()))
+            .fold(None, |best: Option<(f64, f64)>, (f, m)| match best {
+                Some((_, bm)) if bm >= m => best,
+                _ => Some((f, m)),
+            });
+        if let Some(b) = best {
+            return Ok(b);
+        }
+    }
+    peak(frf, "closed loop", ij, freq_hz, lo, hi)
+}
+
+/// The search range of each mode's closed-loop peak, its *basin*: from the geometric mean with
+/// the mode below to the geometric mean with the mode above (`modes_hz` ascending; the outer
+/// modes mirror their inner neighbour in log frequency; a single mode keeps
+/// `freq * (1 +- rel_window)`). Feedback moves peaks further than any fixed window: the PID's
+/// integral of velocity stiffens the rig's second mode from 77 to 93 Hz (+21 %).
+pub fn mode_basins(modes_hz: &[f64], rel_window: f64) -> Vec<(f64, f64)> {
+    let n = modes_hz.len();
+    (0..n)
+        .map(|i| {
+            let f = modes_hz[i];
+            if n == 1 {
+                return (f * (1.0 - rel_window), f * (1.0 + rel_window));
+            }
+            let below = if i > 0 {
+                modes_hz[i - 1]
+            } else {
+                f * f / modes_hz[1]
+            };
+            let above = if i + 1 < n {
+                modes_hz[i + 1]
+            } else {
+                f * f / modes_hz[n - 2]
+            };
+            ((f * below).sqrt(), (f * above).sqrt())
+        })
+        .collect()
+}
+
+/// Attenuation of each mode: the open-loop peak of `|H_output/input|` within
+/// `freq * (1 +- rel_window)` (the mode) against the closed-loop peak over the mode's
+/// [`mode_basins`] (where feedback may have moved it; coherent lines only, [`coherent_peak`]).
 pub fn attenuation_per_mode(
     open: &Frf,
     closed: &Frf,
@@ -204,24 +263,43 @@ pub fn attenuation_per_mode(
     modes_hz: &[f64],
     rel_window: f64,
 ) -> Result<Vec<ModeAttenuation>, EvalError> {
-    let io = channel(open, "open loop", output, input)?;
-    let ic = channel(closed, "closed loop", output, input)?;
+    let basins = mode_basins(modes_hz, rel_window);
     modes_hz
         .iter()
-        .map(|&f| {
-            let (lo, hi) = (f * (1.0 - rel_window), f * (1.0 + rel_window));
-            let (fo, mo) = peak(open, "open loop", io, f, lo, hi)?;
-            let (fc, mc) = peak(closed, "closed loop", ic, f, lo, hi)?;
-            Ok(ModeAttenuation {
-                freq_hz: f,
-                open_peak_hz: fo,
-                open_peak: mo,
-                closed_peak_hz: fc,
-                closed_peak: mc,
-                attenuation_db: 20.0 * (mo / mc).log10(),
-            })
-        })
+        .zip(&basins)
+        .map(|(&f, &basin)| attenuation_at(open, closed, output, input, f, rel_window, basin))
         .collect()
+}
+
+/// [`attenuation_per_mode`] of one mode with its basin.
+fn attenuation_at(
+    open: &Frf,
+    closed: &Frf,
+    output: &str,
+    input: &str,
+    f: f64,
+    rel_window: f64,
+    (lo, hi): (f64, f64),
+) -> Result<ModeAttenuation, EvalError> {
+    let io = channel(open, "open loop", output, input)?;
+    let ic = channel(closed, "closed loop", output, input)?;
+    let (fo, mo) = peak(
+        open,
+        "open loop",
+        io,
+        f,
+        f * (1.0 - rel_window),
+        f * (1.0 + rel_window),
+    )?;
+    let (fc, mc) = coherent_peak(closed, ic, f, lo, hi)?;
+    Ok(ModeAttenuation {
+        freq_hz: f,
+        open_peak_hz: fo,
+        open_peak: mo,
+        closed_peak_hz: fc,
+        closed_peak: mc,
+        attenuation_db: 20.0 * (mo / mc).log10(),
+    })
 }
 
 /// Least median open-loop coherence over a mode's window for the mode to count as excited when
@@ -230,6 +308,11 @@ pub fn attenuation_per_mode(
 /// lie at 0.47–0.99 (the transient pulse and the 6–25 Hz sweep lowest: leakage of the 16 Hz mode)
 /// and modes outside a chirp's band at 0.05–0.08, so 0.25 separates the two with margin.
 pub const MIN_MODE_COHERENCE: f64 = 0.25;
+
+/// Relative guard at the ends of an excitation band in the closed-loop peak search: the rig's
+/// 1–250 Hz chirp gives a coherent |H| of 10.8 at 248.3 Hz (the open-loop mode-3 peak is 0.70),
+/// the end of the sweep, which 5 % (237.5 Hz) leaves out.
+pub const BAND_EDGE_GUARD: f64 = 0.05;
 
 /// One manifest mode of a run, judged against what the disturbance excites.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -282,7 +365,8 @@ fn median_coherence(frf: &Frf, ij: (usize, usize), lo: f64, hi: f64) -> f64 {
 
 /// Every mode of `modes_hz` with its open-loop coherence over `freq * (1 +- rel_window)`, whether
 /// it was excited ([`mode_excited`] with `excitation_hz`) and, for the excited ones, its
-/// [`attenuation_per_mode`].
+/// [`attenuation_per_mode`] (the basin clipped to `excitation_hz` shrunk by
+/// [`BAND_EDGE_GUARD`] at each end).
 pub fn judge_modes(
     open: &Frf,
     closed: &Frf,
@@ -293,14 +377,27 @@ pub fn judge_modes(
     excitation_hz: Option<[f64; 2]>,
 ) -> Result<Vec<ModeResult>, EvalError> {
     let io = channel(open, "open loop", output, input)?;
+    let basins = mode_basins(modes_hz, rel_window);
     modes_hz
         .iter()
-        .map(|&f| {
+        .zip(&basins)
+        .map(|(&f, &basin)| {
             let open_coherence =
                 median_coherence(open, io, f * (1.0 - rel_window), f * (1.0 + rel_window));
             let excited = mode_excited(f, excitation_hz, open_coherence);
+            // the basin within the excitation, away from its edges (beyond them the FRF is
+            // noise; at them a chirp's spectrum ripples and a noise filter rolls off)
+            let basin = match excitation_hz {
+                Some([f0, f1]) => (
+                    basin.0.max(f0 * (1.0 + BAND_EDGE_GUARD)),
+                    basin.1.min(f1 / (1.0 + BAND_EDGE_GUARD)),
+                ),
+                None => basin,
+            };
             let attenuation = if excited {
-                attenuation_per_mode(open, closed, output, input, &[f], rel_window)?.pop()
+                Some(attenuation_at(
+                    open, closed, output, input, f, rel_window, basin,
+                )?)
             } else {
                 None
             };
@@ -420,7 +517,8 @@ pub const MIN_AVERAGES: usize = 8;
 pub struct AnalyzeSettings {
     /// Welch segment length; `None` = [`auto_nperseg`] of the shortest record.
     pub nperseg: Option<usize>,
-    /// Half-width of the search window around each mode, relative (0.05 = +-5 %).
+    /// Half-width of the open-loop peak search and of the coherence window around each mode,
+    /// relative (0.05 = +-5 %; the closed-loop peak is searched over [`mode_basins`]).
     pub mode_window: f64,
     /// A closed loop that exceeds the open loop by more than this (dB) is reported as amplifying.
     pub amplification_db: f64,
@@ -971,6 +1069,34 @@ mod tests {
             "{n_away} of {} lines away",
             f.len()
         );
+    }
+
+    #[test]
+    fn a_moved_closed_loop_peak_is_found_in_its_basin() {
+        let f: Vec<f64> = (1..4000).map(|k| k as f64 * 0.125).collect();
+        let modes = [16.0, 77.0, 210.0];
+        let open = resonances(
+            &f,
+            &[(16.0, 0.01, 1.0), (77.0, 0.004, 0.2), (210.0, 0.01, 0.1)],
+        );
+        // feedback stiffens mode 2 to 93 Hz without damping it
+        let closed = resonances(
+            &f,
+            &[(16.0, 0.1, 1.0), (93.0, 0.004, 0.2), (210.0, 0.01, 0.1)],
+        );
+        let m = attenuation_per_mode(&open, &closed, "y", "d", &modes, 0.05).unwrap();
+        assert!((m[1].closed_peak_hz - 93.0).abs() < 0.5, "{:?}", m[1]);
+        assert!(m[1].attenuation_db < 3.0, "{:?}", m[1]);
+        assert!(m[0].attenuation_db > 15.0, "{:?}", m[0]);
+        let b = mode_basins(&modes, 0.05);
+        assert!((b[1].0 - (16.0f64 * 77.0).sqrt()).abs() < 1e-12);
+        assert!((b[1].1 - (77.0f64 * 210.0).sqrt()).abs() < 1e-12);
+        assert!(
+            (b[0].0 * b[0].1 - 16.0 * 16.0).abs() < 1e-9,
+            "log-symmetric outer basin"
+        );
+        let single = mode_basins(&[50.0], 0.1)[0];
+        assert!((single.0 - 45.0).abs() < 1e-12 && (single.1 - 55.0).abs() < 1e-12);
     }
 
     #[test]

@@ -26,7 +26,8 @@ pub struct Args {
     /// Welch segment length (default: the largest power of two giving at least 8 averages).
     #[arg(long)]
     nperseg: Option<usize>,
-    /// Half-width of the peak search around each mode, relative.
+    /// Half-width of the open-loop peak search around each mode, relative (the closed-loop
+    /// peak is searched between the neighbouring modes).
     #[arg(long, default_value_t = AnalyzeSettings::default().mode_window)]
     mode_window: f64,
     /// Closed-loop amplification (dB over the open loop) reported as a band.
