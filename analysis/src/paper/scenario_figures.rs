@@ -722,10 +722,11 @@ pub fn closed_loop_coherence_figure(
     coherence_figure(title, &curves, Scale::Log)
 }
 
-/// Lines of a controller FRF drawn only where the coherence output -> actuator reaches this:
+/// Lines of a controller FRF drawn only where the coherence output -> actuator reaches this
+/// (0.5 still left islands of the LQG's estimate above 300 Hz whose phase unwrapped by turns):
 /// above the band where the output is at the sensor's noise floor the H2 estimate is noise, and
 /// its unwrapped phase would wander over thousands of degrees.
-pub const CONTROLLER_FRF_MIN_COHERENCE: f64 = 0.5;
+pub const CONTROLLER_FRF_MIN_COHERENCE: f64 = 0.7;
 
 /// The controllers' FRF output -> each actuator (one column per actuator, paper Fig. 14),
 /// drawn where the coherence is at least [`CONTROLLER_FRF_MIN_COHERENCE`] (gaps elsewhere);
