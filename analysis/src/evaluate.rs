@@ -20,6 +20,7 @@
 //! amplifying bands over the excitation band ([`judged_band`]).
 
 use crate::runs::RunSet;
+use serde::Deserialize;
 use avc_ident::frf::Frf;
 use avc_ident::record::TimeRecord;
 use avc_ident::spectral::{
@@ -75,7 +76,7 @@ pub fn rms(x: &[f64]) -> Result<f64, EvalError> {
 }
 
 /// How an actuator signal used its limit.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Saturation {
     /// Largest |u| (V).
     pub max_abs: f64,
@@ -113,7 +114,7 @@ pub fn saturation(u: &[f64], u_max: f64, fs_hz: f64) -> Result<Saturation, EvalE
 }
 
 /// Mean, standard deviation and largest magnitude of a signal (e.g. the observer output error).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stats {
     pub mean: f64,
     pub std: f64,
@@ -136,7 +137,7 @@ pub fn stats(x: &[f64]) -> Result<Stats, EvalError> {
 }
 
 /// The FRF peak near one mode, open and closed loop.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModeAttenuation {
     /// The mode's nominal frequency (Hz).
     pub freq_hz: f64,
@@ -232,17 +233,23 @@ pub fn attenuation_per_mode(
 pub const MIN_MODE_COHERENCE: f64 = 0.25;
 
 /// One manifest mode of a run, judged against what the disturbance excites.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModeResult {
     /// The mode's nominal frequency (Hz).
     pub freq_hz: f64,
     /// Median open-loop coherence disturbance -> output over the mode's search window (NaN when
-    /// the open-loop FRF carries no coherence).
+    /// the open-loop FRF carries no coherence; JSON null, read back as NaN).
+    #[serde(deserialize_with = "null_as_nan")]
     pub open_coherence: f64,
     /// Whether the run excited the mode ([`mode_excited`]).
     pub excited: bool,
     /// [`attenuation_per_mode`] at the mode when excited; `None` (JSON null) otherwise.
     pub attenuation: Option<ModeAttenuation>,
+}
+
+/// A number that JSON holds as null when it was NaN (serde_json writes non-finite numbers so).
+fn null_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Option::<f64>::deserialize(d).map(|v| v.unwrap_or(f64::NAN))
 }
 
 impl ModeResult {
@@ -459,7 +466,7 @@ pub fn auto_nperseg(len: usize) -> Option<usize> {
 }
 
 /// Saturation statistics of one named actuator.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ActuatorUse {
     pub actuator: String,
     #[serde(flatten)]
@@ -467,7 +474,7 @@ pub struct ActuatorUse {
 }
 
 /// A band where the closed loop amplifies: `[start_hz, end_hz]`, worst amplification in dB.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AmplificationBand {
     pub start_hz: f64,
     pub end_hz: f64,
@@ -475,7 +482,7 @@ pub struct AmplificationBand {
 }
 
 /// Summary of the ordinary coherence disturbance -> output over the FRF band.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CoherenceSummary {
     pub min: f64,
     pub median: f64,
@@ -484,7 +491,7 @@ pub struct CoherenceSummary {
 }
 
 /// The comparison of a run with the open-loop run (absent for the open run itself).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VersusOpen {
     /// Time-domain output RMS divided by the open run's.
     pub rms_ratio: f64,
@@ -498,7 +505,7 @@ pub struct VersusOpen {
 }
 
 /// The evaluation of one controller's run.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunResult {
     pub controller: String,
     /// Time-domain RMS of the output.
@@ -514,7 +521,7 @@ pub struct RunResult {
 }
 
 /// The evaluation of a whole run set, deterministic (no timings, manifest order).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Results {
     pub scenario: String,
     pub disturbance: String,
@@ -782,7 +789,7 @@ pub const AWAY_GUARD_LINES: usize = 2;
 pub const COHERENCE_REQUIRED: f64 = 0.9;
 
 /// The coherence of one band away from resonances and anti-resonances.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AwayCoherence {
     pub start_hz: f64,
     pub end_hz: f64,

@@ -1,5 +1,5 @@
 //! Paper-style figures: FRF magnitude and phase, coherence, time responses, singular values,
-//! pole maps. Data in, figure out: the primitives know nothing of where their data came from.
+//! pole maps, grouped bar charts. Data in, figure out: the primitives know nothing of where their data came from.
 //!
 //! Every [`Figure`] is written twice, as PNG (rendered by plotters' bitmap backend into memory,
 //! encoded with the `png` crate) and as SVG, each through
@@ -190,6 +190,33 @@ pub struct PoleSet<'a> {
     pub poles: &'a [Complex64],
 }
 
+/// A named group of bars, one value per category of its [`BarPanel`] (`None`: no bar there).
+#[derive(Clone, Copy, Debug)]
+pub struct BarGroup<'a> {
+    /// Legend entry.
+    pub name: &'a str,
+    /// Fill colour of the bars (the dash is not used).
+    pub style: Style,
+    pub values: &'a [Option<f64>],
+}
+
+/// One stacked panel of a [`bar_figure`]: categories along the horizontal axis, a bar per
+/// group in each.
+#[derive(Clone, Debug)]
+pub struct BarPanel<'a> {
+    pub title: Option<&'a str>,
+    /// Horizontal axis label and the label of each category, e.g. `"Mode"`, `["16.1 Hz", ..]`.
+    pub xlabel: &'a str,
+    pub categories: &'a [String],
+    /// Vertical axis label with unit, e.g. `"Attenuation (dB)"`.
+    pub ylabel: &'a str,
+    pub groups: Vec<BarGroup<'a>>,
+    /// A horizontal reference line and its label (e.g. `(1.0, "open loop")`).
+    pub reference: Option<(f64, &'a str)>,
+    /// Legend entry of the grey cross that marks a missing value (e.g. `"not excited"`).
+    pub missing: &'a str,
+}
+
 /// Scale of a frequency axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Scale {
@@ -213,6 +240,9 @@ struct Axis {
     extent: Extent,
     /// Major tick spacing (linear axes); `None`: chosen from the range.
     step: Option<f64>,
+    /// Category names of a categorical axis: ticks at 0, 1, .. labelled with them (empty: a
+    /// numeric axis).
+    categories: Vec<String>,
 }
 
 impl Axis {
@@ -222,6 +252,7 @@ impl Axis {
             scale,
             extent,
             step: None,
+            categories: Vec::new(),
         }
     }
     fn to_coord(&self, v: f64) -> f64 {
@@ -241,11 +272,13 @@ enum Marker {
     Dot,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Mark {
     Line,
     Points(Marker),
     Stems(Marker),
+    /// Filled bars from 0 to each point, `width` wide in chart units, centred on the point.
+    Bars(f64),
 }
 
 #[derive(Clone, Debug)]
@@ -318,7 +351,7 @@ struct Row {
 
 /// A rendered-on-demand figure: a title and rows of panels. Build one with a primitive
 /// ([`frf_figure`], [`coherence_figure`], [`time_figure`], [`singular_value_figure`],
-/// [`pole_map_figure`]) and write it with [`Figure::save`].
+/// [`pole_map_figure`], [`bar_figure`]) and write it with [`Figure::save`].
 #[derive(Clone, Debug)]
 pub struct Figure {
     title: Option<String>,
@@ -344,6 +377,13 @@ const MARGIN_R: u32 = 28;
 const MARGIN_T: u32 = 6;
 const MARGIN_B: u32 = 6;
 const TICK_FONT: f64 = 16.0;
+const VALUE_FONT: f64 = 14.0;
+/// Guide and reference lines: thin, dashed, dark grey.
+const GUIDE_STYLE: Style = Style {
+    rgb: (90, 90, 90),
+    dash: Dash::Long,
+    width: 1,
+};
 const DESC_FONT: f64 = 18.0;
 const LEGEND_FONT: f64 = 16.0;
 
@@ -507,10 +547,21 @@ struct Ticks {
     minor: Vec<f64>,
     decimals: usize,
     log: bool,
+    /// Labels of the ticks 0, 1, .. of a categorical axis.
+    categories: Vec<String>,
 }
 
 impl Ticks {
     fn new(axis: &Axis, (lo, hi): (f64, f64)) -> Self {
+        if !axis.categories.is_empty() {
+            return Self {
+                major: (0..axis.categories.len()).map(|k| k as f64).collect(),
+                minor: Vec::new(),
+                decimals: 0,
+                log: false,
+                categories: axis.categories.clone(),
+            };
+        }
         match axis.scale {
             Scale::Log => Self::log(lo, hi),
             Scale::Linear => Self::linear(lo, hi, axis.step),
@@ -542,6 +593,7 @@ impl Ticks {
             minor: grid(step / minor_div),
             decimals,
             log: false,
+            categories: Vec::new(),
         }
     }
 
@@ -566,11 +618,15 @@ impl Ticks {
             minor,
             decimals: 0,
             log: true,
+            categories: Vec::new(),
         }
     }
 
     fn label(&self, v: f64) -> String {
-        if self.log {
+        if !self.categories.is_empty() {
+            let k = v.round().max(0.0) as usize;
+            self.categories.get(k).cloned().unwrap_or_default()
+        } else if self.log {
             let x = 10f64.powf(v);
             if (1.0..1e6).contains(&x) {
                 format!("{}", x.round())
@@ -772,7 +828,13 @@ fn draw_axes<DB: DrawingBackend>(
     };
     let (bottom, right) = (oy + ph - 1, ox + pw - 1);
     let (light, major) = (RGBColor(236, 236, 236), RGBColor(200, 200, 200));
-    for (vals, colour) in [(&xt.minor, light), (&xt.major, major)] {
+    // no vertical grid through the bars of a categorical axis
+    let x_grid = if xt.categories.is_empty() {
+        [&xt.minor[..], &xt.major[..]]
+    } else {
+        [&[][..], &[][..]]
+    };
+    for (vals, colour) in x_grid.into_iter().zip([light, major]) {
         for &v in vals.iter().filter(|v| **v >= xr.0 && **v <= xr.1) {
             let (x, _) = to_px((v, yr.0));
             line((x, oy), (x, bottom), colour)?;
@@ -877,6 +939,12 @@ fn draw_panel<DB: DrawingBackend>(
                 Mark::Points(m) | Mark::Stems(m) => {
                     draw_marker(&top, (x + 15, y), m, s.style.shape())?
                 }
+                Mark::Bars(_) => top
+                    .draw(&Rectangle::new(
+                        [(x + 6, y - 8), (x + 24, y + 8)],
+                        s.style.colour().filled(),
+                    ))
+                    .map_err(draw_err)?,
             }
             top.draw(&Text::new(
                 s.name.clone().unwrap_or_default(),
@@ -917,11 +985,6 @@ fn draw_panel<DB: DrawingBackend>(
     };
     draw_axes(&rest, panel, (&xt, &yt), (xr, yr), (ox, oy, pw, ph), &to_px)?;
     let canvas = rest.clone();
-    let guide_style = Style {
-        rgb: (90, 90, 90),
-        dash: Dash::Long,
-        width: 1,
-    };
     for g in &panel.guides {
         let (a, b) = if g.horizontal {
             let y = panel.y.to_coord(g.at);
@@ -931,7 +994,7 @@ fn draw_panel<DB: DrawingBackend>(
             ((x, yr.0), (x, yr.1))
         };
         if let Some((a, b)) = clip_segment(a, b, xr, yr) {
-            draw_path(&canvas, vec![to_px(a), to_px(b)], &guide_style)?;
+            draw_path(&canvas, vec![to_px(a), to_px(b)], &GUIDE_STYLE)?;
             if let Some(label) = &g.label {
                 let (anchor, at) = if g.horizontal {
                     let (x, y) = to_px(b);
@@ -990,9 +1053,53 @@ fn draw_panel<DB: DrawingBackend>(
                     draw_marker(&canvas, (x, y), m, s.style.shape())?;
                 }
             }
+            Mark::Bars(width) => {
+                let base = 0f64.clamp(yr.0, yr.1);
+                let value_style = TextStyle::from(font(VALUE_FONT));
+                for p in s.pts.iter().filter(|p| p.0.is_finite() && p.1.is_finite()) {
+                    let (x0, x1) = (
+                        (p.0 - 0.5 * width).max(xr.0),
+                        (p.0 + 0.5 * width).min(xr.1),
+                    );
+                    let top = p.1.clamp(yr.0, yr.1);
+                    let (a, b) = (to_px((x0, base)), to_px((x1, top)));
+                    canvas
+                        .draw(&Rectangle::new([a, b], s.style.colour().filled()))
+                        .map_err(draw_err)?;
+                    // the value at the bar's end, where it fits the bar's width
+                    let text = bar_value(p.1);
+                    let (tw, _) = canvas
+                        .estimate_text_size(&text, &value_style)
+                        .map_err(draw_err)?;
+                    if (tw as i32) < b.0 - a.0 {
+                        let (vpos, dy) = if p.1 >= 0.0 {
+                            (VPos::Bottom, -3)
+                        } else {
+                            (VPos::Top, 3)
+                        };
+                        canvas
+                            .draw(&Text::new(
+                                text,
+                                ((a.0 + b.0) / 2, b.1 + dy),
+                                value_style.pos(Pos::new(HPos::Center, vpos)),
+                            ))
+                            .map_err(draw_err)?;
+                    }
+                }
+            }
         }
     }
     Ok(())
+}
+
+/// A bar's value label: three significant digits, at most two decimals.
+fn bar_value(v: f64) -> String {
+    let decimals = match v.abs() {
+        a if a >= 100.0 => 0,
+        a if a >= 10.0 => 1,
+        _ => 2,
+    };
+    format!("{v:.decimals$}")
 }
 
 fn check_len(curve: &str, x_len: usize, y_len: usize) -> Result<(), FigureError> {
@@ -1228,6 +1335,78 @@ pub fn xy_figure(title: &str, panels: &[XyPanel]) -> Result<Figure, FigureError>
         }
         rows.push(Row {
             height: 360,
+            panels: vec![p],
+        });
+    }
+    Ok(Figure {
+        title: Some(title.to_string()),
+        width: 1200,
+        rows,
+    })
+}
+
+/// Grouped bar charts, one panel per [`BarPanel`]: in each category the groups' bars side by
+/// side in group order (together 80 % of the category's width), each value written at its
+/// bar's end where it fits, the legend above the panel, a grey cross on the zero line where a
+/// group has no value, the reference line dashed (a legend entry). The vertical range is the
+/// data's, 0 and the reference included, padded by 12 % where value labels sit, else 5 %.
+pub fn bar_figure(title: &str, panels: &[BarPanel]) -> Result<Figure, FigureError> {
+    if panels.is_empty() || panels.iter().any(|p| p.groups.is_empty()) {
+        return Err(FigureError::NoData(format!("{title}: bar figure")));
+    }
+    let mut rows = Vec::with_capacity(panels.len());
+    for bp in panels {
+        let n = bp.categories.len();
+        let mut x = Axis::new(
+            Some(bp.xlabel),
+            Scale::Linear,
+            Extent::Fixed(-0.5, n as f64 - 0.5),
+        );
+        x.categories = bp.categories.to_vec();
+        // 0, the reference and every value, with room for the value labels at the bars' ends
+        let (lo, hi) = bp
+            .groups
+            .iter()
+            .flat_map(|g| g.values.iter().flatten())
+            .chain(bp.reference.iter().map(|r| &r.0))
+            .filter(|v| v.is_finite())
+            .fold((0f64, 0f64), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+        // all zero: a unit range above 0
+        let hi = if hi > lo { hi } else { lo + 1.0 };
+        let span = hi - lo;
+        let pad = |labelled: bool| if labelled { 0.12 * span } else { 0.05 * span };
+        let extent = Extent::Fixed(lo - pad(lo < 0.0), hi + pad(hi > 0.0));
+        let mut p = Panel::new(
+            bp.title,
+            x,
+            Axis::new(Some(bp.ylabel), Scale::Linear, extent),
+        );
+        let width = 0.8 / bp.groups.len() as f64;
+        let mut missing = Vec::new();
+        for (g, group) in bp.groups.iter().enumerate() {
+            check_len(group.name, n, group.values.len())?;
+            let xs: Vec<f64> = (0..n)
+                .map(|k| k as f64 - 0.4 + (g as f64 + 0.5) * width)
+                .collect();
+            let ys: Vec<f64> = group.values.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+            missing.extend(xs.iter().zip(group.values).filter(|(_, v)| v.is_none()).map(|(x, _)| *x));
+            p.add(Some(group.name), group.style, Mark::Bars(width), &xs, &ys);
+        }
+        if !missing.is_empty() {
+            let grey = Style {
+                width: 2,
+                ..Style::nth(7)
+            };
+            let zeros = vec![0.0; missing.len()];
+            p.add(Some(bp.missing), grey, Mark::Points(Marker::Cross), &missing, &zeros);
+        }
+        // a legend entry drawn over the bars
+        if let Some((at, label)) = bp.reference {
+            let ends = [-0.5, n as f64 - 0.5];
+            p.add(Some(label), GUIDE_STYLE, Mark::Line, &ends, &[at, at]);
+        }
+        rows.push(Row {
+            height: 400,
             panels: vec![p],
         });
     }

@@ -1,8 +1,10 @@
-//! `avc report`: the scenario figures of a runs directory (simulated or recorded).
+//! `avc report`: the scenario figures of a runs directory (simulated or recorded), or the
+//! figures of the numbers in a RESULTS.json of `avc analyze`.
 
 use super::input::{FormatArg, MatArgs};
 use super::CmdResult;
 use avc_analysis::evaluate::AnalyzeSettings;
+use avc_analysis::paper::results_figures::{read_results, write_results_figures};
 use avc_analysis::paper::scenario_figures::{default_window, write_report};
 use avc_analysis::runs::read_runs;
 use std::path::PathBuf;
@@ -12,15 +14,17 @@ use std::path::PathBuf;
 /// disturbance -> output with its coherence, and the controllers' FRF output -> actuators (H2).
 /// PNG and SVG of each in the output directory.
 ///
-/// The argument must be a runs directory (ARCHITECTURE.md "Runs directory"): a RESULTS.json
-/// of `avc analyze` holds neither the time records nor the FRFs the figures are drawn from, and
-/// is refused with a pointer to its runs directory.
+/// Given a RESULTS.json of `avc analyze` instead (a file, not a directory), draw what its
+/// numbers support: attenuation per mode per controller, output RMS over the open loop, time at
+/// the limit and largest |u| per actuator.
 ///
-/// Example: `avc report runs/pulse -o report/pulse --window 0.3:2`
+/// Examples: `avc report runs/pulse -o report/pulse --window 0.3:2`,
+/// `avc report results/pulse.json -o report/pulse-results`
 #[derive(clap::Args)]
 pub struct Args {
     /// Runs directory: `manifest.json` and one time record per controller, `<controller>.csv`,
-    /// `.uff`, `.unv` or `.mat` (whichever exists; only one may).
+    /// `.uff`, `.unv` or `.mat` (whichever exists; only one may); or a RESULTS.json file of
+    /// `avc analyze`.
     runs: PathBuf,
     #[command(flatten)]
     format: FormatArg,
@@ -58,12 +62,7 @@ fn parse_window(s: &str) -> Result<(f64, f64), String> {
 
 pub fn run(a: Args) -> CmdResult {
     if a.runs.is_file() {
-        return Err(format!(
-            "{}: avc report draws a runs directory (RESULTS.json holds no time records or FRFs); \
-             give the runs directory it was analysed from",
-            a.runs.display()
-        )
-        .into());
+        return report_results(&a);
     }
     let set = read_runs(&a.runs, a.format.format, &a.mat.options())?;
     if a.out == a.runs {
@@ -90,8 +89,30 @@ pub fn run(a: Args) -> CmdResult {
     let window = a.window.or_else(|| default_window(&set));
     let files = write_report(&set, &settings, window, fmax, &a.out)
         .map_err(|e| format!("{}: {e}", a.runs.display()))?;
-    for f in &files {
+    print_written(&files);
+    Ok(())
+}
+
+/// `avc report RESULTS.json`: the figures of the numbers of `avc analyze`.
+fn report_results(a: &Args) -> CmdResult {
+    if a.window.is_some() || a.nperseg.is_some() || a.fmax.is_some() {
+        return Err(format!(
+            "{}: --window, --nperseg and --fmax apply to a runs directory, not to a RESULTS.json",
+            a.runs.display()
+        )
+        .into());
+    }
+    let results = read_results(&a.runs)?;
+    avc_ident::fsio::ensure_not_input(&a.out, &[a.runs.as_path()])?;
+    std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
+    let files = write_results_figures(&results, &a.out)
+        .map_err(|e| format!("{}: {e}", a.runs.display()))?;
+    print_written(&files);
+    Ok(())
+}
+
+fn print_written(files: &[PathBuf]) {
+    for f in files {
         println!("wrote {}", f.display());
     }
-    Ok(())
 }

@@ -6,6 +6,7 @@
 //! - [`model_figures`]: Figs. 3–5, the singular values, the pole map;
 //! - [`figure_set`]: which figure shows what, under which file name;
 //! - [`scenario_figures`]: the figures of one scenario's runs (also `avc report`);
+//! - [`results_figures`]: the figures of a RESULTS.json of `avc analyze` (`avc report`);
 //! - [`summary`]: `summary.json` (deterministic) and `summary.md`, the paper's claims decided by
 //!   computed comparisons, and `timing.json` (wall clock, the only non-deterministic output).
 //!
@@ -16,6 +17,7 @@
 
 pub mod figure_set;
 pub mod model_figures;
+pub mod results_figures;
 pub mod scenario_figures;
 pub mod stages;
 pub mod summary;
