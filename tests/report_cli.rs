@@ -1,5 +1,6 @@
 //! `avc report` on a small synthetic runs directory (open loop and a damped "controlled" run with
-//! a command channel and an observer error), and its bad inputs (exit 2, one line).
+//! a command channel and an observer error) and on its RESULTS.json from `avc analyze`, and its
+//! bad inputs (exit 2, one line).
 
 use avc_analysis::runs::{write_runs, Manifest, RunSet};
 use avc_ident::record::TimeRecord;
@@ -121,6 +122,47 @@ fn draws_every_figure_of_a_runs_dir() {
     std::fs::remove_dir_all(&out).unwrap();
 }
 
+#[test]
+fn draws_the_figures_of_a_results_json() {
+    let runs = runs_dir("results");
+    let results = runs.join("RESULTS.json");
+    let o = avc(&[
+        "analyze",
+        runs.to_str().unwrap(),
+        "-o",
+        results.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = runs.join("figures");
+    let o = avc(&[
+        "report",
+        results.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for stem in ["attenuation", "rms_ratio", "actuators"] {
+        let png = std::fs::read(out.join(format!("{stem}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{stem}: not a PNG");
+        // a blank canvas of this size compresses (best PNG compression) to a few kB
+        assert!(png.len() > 10_000, "{stem}: PNG only {} bytes", png.len());
+        let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
+        // the legend names the controller
+        assert!(svg.contains("MPC"), "{stem}: SVG lacks the legend");
+    }
+    // the time-record options do not apply to a RESULTS.json
+    let o = avc(&[
+        "report",
+        results.to_str().unwrap(),
+        "--window",
+        "1:2",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    one_line_error(&o, "runs directory");
+    std::fs::remove_dir_all(&runs).unwrap();
+}
+
 fn one_line_error(o: &Output, needle: &str) {
     assert_eq!(o.status.code(), Some(2));
     let e = String::from_utf8_lossy(&o.stderr);
@@ -139,13 +181,18 @@ fn bad_inputs_exit_2_with_one_line() {
         &avc(&["report", missing.to_str().unwrap(), "-o", out]),
         "manifest.json",
     );
-    // a RESULTS.json instead of a runs directory
+    // a file that is not JSON, and JSON of another shape, given as a RESULTS.json
     let results = base.join("results.json");
-    std::fs::write(&results, "{}\n").unwrap();
-    one_line_error(
-        &avc(&["report", results.to_str().unwrap(), "-o", out]),
-        "runs directory",
-    );
+    for (text, needle) in [
+        ("controller,rms\n", "expected value"),
+        ("{}\n", "missing field `scenario`"),
+    ] {
+        std::fs::write(&results, text).unwrap();
+        let o = avc(&["report", results.to_str().unwrap(), "-o", out]);
+        one_line_error(&o, "not a RESULTS.json of `avc analyze`");
+        one_line_error(&o, needle);
+        assert!(String::from_utf8_lossy(&o.stderr).contains("results.json"));
+    }
     // a manifest naming a channel the runs lack
     let runs = runs_dir("badmanifest");
     let m = runs.join("manifest.json");

@@ -2,8 +2,9 @@
 //! inspection) and checks the files.
 
 use avc_analysis::figures::{
-    coherence_figure, frf_figure, pole_map_figure, singular_value_figure, time_figure, Curve,
-    Figure, FrfCurve, FrfPanel, PoleSet, Scale, Style, TimePanel,
+    bar_figure, coherence_figure, frf_figure, pole_map_figure, singular_value_figure,
+    time_figure, BarGroup, BarPanel, Curve, Figure, FrfCurve, FrfPanel, PoleSet, Scale, Style,
+    TimePanel,
 };
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -332,4 +333,66 @@ fn frf_figure_single_panel_several_controllers() {
     )
     .unwrap();
     check(&fig, "frf_closed_loop", &["MPC + DRC", "LQG"]);
+}
+
+#[test]
+fn bar_figure_with_missing_values_and_a_reference() {
+    let modes = ["16.1", "77.1", "209.6"].map(String::from);
+    let mpc = [Some(42.7), Some(4.4), None];
+    let pid = [Some(39.2), Some(-1.4), None];
+    let fig = bar_figure(
+        "Attenuation per mode",
+        &[BarPanel {
+            title: None,
+            xlabel: "Mode (Hz)",
+            categories: &modes,
+            ylabel: "Attenuation (dB)",
+            groups: vec![
+                BarGroup {
+                    name: "MPC",
+                    style: Style::nth(1),
+                    values: &mpc,
+                },
+                BarGroup {
+                    name: "PID",
+                    style: Style::nth(3),
+                    values: &pid,
+                },
+            ],
+            reference: Some((0.0, "open loop")),
+            missing: "not excited",
+        }],
+    )
+    .unwrap();
+    check(
+        &fig,
+        "bars_attenuation",
+        &["209.6", "not excited", "open loop", "42.7", "-1.40"],
+    );
+    // a group with a value per category or it is an error
+    let short = [Some(1.0)];
+    let bad = bar_figure(
+        "t",
+        &[BarPanel {
+            groups: vec![BarGroup {
+                name: "MPC",
+                style: Style::nth(1),
+                values: &short,
+            }],
+            ..fig_panel(&modes)
+        }],
+    );
+    assert!(bad.is_err());
+}
+
+fn fig_panel(categories: &[String]) -> BarPanel<'_> {
+    BarPanel {
+        title: None,
+        xlabel: "x",
+        categories,
+        ylabel: "y",
+        groups: Vec::new(),
+        reference: None,
+        missing: "n/a",
+    }
 }
