@@ -20,13 +20,13 @@
 //! amplifying bands over the excitation band ([`judged_band`]).
 
 use crate::runs::RunSet;
-use serde::Deserialize;
 use avc_ident::frf::Frf;
 use avc_ident::record::TimeRecord;
 use avc_ident::spectral::{
     estimate_frf, Detrend, Estimator, FrfEstimate, Overlap, SpectralError, WelchConfig,
 };
 use avc_ident::window::Window;
+use serde::Deserialize;
 
 /// Relative tolerance on the actuator limit for saturation and violation counts.
 pub const SAT_TOL: f64 = 1e-9;

@@ -1057,10 +1057,7 @@ fn draw_panel<DB: DrawingBackend>(
                 let base = 0f64.clamp(yr.0, yr.1);
                 let value_style = TextStyle::from(font(VALUE_FONT));
                 for p in s.pts.iter().filter(|p| p.0.is_finite() && p.1.is_finite()) {
-                    let (x0, x1) = (
-                        (p.0 - 0.5 * width).max(xr.0),
-                        (p.0 + 0.5 * width).min(xr.1),
-                    );
+                    let (x0, x1) = ((p.0 - 0.5 * width).max(xr.0), (p.0 + 0.5 * width).min(xr.1));
                     let top = p.1.clamp(yr.0, yr.1);
                     let (a, b) = (to_px((x0, base)), to_px((x1, top)));
                     canvas
@@ -1389,7 +1386,12 @@ pub fn bar_figure(title: &str, panels: &[BarPanel]) -> Result<Figure, FigureErro
                 .map(|k| k as f64 - 0.4 + (g as f64 + 0.5) * width)
                 .collect();
             let ys: Vec<f64> = group.values.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
-            missing.extend(xs.iter().zip(group.values).filter(|(_, v)| v.is_none()).map(|(x, _)| *x));
+            missing.extend(
+                xs.iter()
+                    .zip(group.values)
+                    .filter(|(_, v)| v.is_none())
+                    .map(|(x, _)| *x),
+            );
             p.add(Some(group.name), group.style, Mark::Bars(width), &xs, &ys);
         }
         if !missing.is_empty() {
@@ -1398,7 +1400,13 @@ pub fn bar_figure(title: &str, panels: &[BarPanel]) -> Result<Figure, FigureErro
                 ..Style::nth(7)
             };
             let zeros = vec![0.0; missing.len()];
-            p.add(Some(bp.missing), grey, Mark::Points(Marker::Cross), &missing, &zeros);
+            p.add(
+                Some(bp.missing),
+                grey,
+                Mark::Points(Marker::Cross),
+                &missing,
+                &zeros,
+            );
         }
         // a legend entry drawn over the bars
         if let Some((at, label)) = bp.reference {

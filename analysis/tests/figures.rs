@@ -2,9 +2,8 @@
 //! inspection) and checks the files.
 
 use avc_analysis::figures::{
-    bar_figure, coherence_figure, frf_figure, pole_map_figure, singular_value_figure,
-    time_figure, BarGroup, BarPanel, Curve, Figure, FrfCurve, FrfPanel, PoleSet, Scale, Style,
-    TimePanel,
+    bar_figure, coherence_figure, frf_figure, pole_map_figure, singular_value_figure, time_figure,
+    BarGroup, BarPanel, Curve, Figure, FrfCurve, FrfPanel, PoleSet, Scale, Style, TimePanel,
 };
 use num_complex::Complex64;
 use std::f64::consts::PI;

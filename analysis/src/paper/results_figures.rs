@@ -216,16 +216,16 @@ pub fn write_results_figures(r: &Results, out: &Path) -> Result<Vec<PathBuf>, Re
     let figs = [
         (
             "attenuation",
-            attenuation_figure(r, &title("attenuation per mode (open / closed-loop FRF peak)")),
+            attenuation_figure(
+                r,
+                &title("attenuation per mode (open / closed-loop FRF peak)"),
+            ),
         ),
         (
             "rms_ratio",
             rms_ratio_figure(r, &title("output RMS over the open loop")),
         ),
-        (
-            "actuators",
-            actuators_figure(r, &title("actuator use")),
-        ),
+        ("actuators", actuators_figure(r, &title("actuator use"))),
     ];
     let mut files = Vec::new();
     for (stem, fig) in figs {
