@@ -886,6 +886,20 @@ pub fn coherence_away(est: &FrfEstimate) -> Vec<AwayCoherence> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_nan_coherence_survives_json_as_null() {
+        let m = ModeResult {
+            freq_hz: 16.1,
+            open_coherence: f64::NAN,
+            excited: false,
+            attenuation: None,
+        };
+        let json = serde_json::to_string(&m).unwrap();
+        assert!(json.contains("\"open_coherence\":null"), "{json}");
+        let back: ModeResult = serde_json::from_str(&json).unwrap();
+        assert!(back.open_coherence.is_nan() && back.attenuation.is_none());
+    }
     use faer::Mat;
     use num_complex::Complex64;
 
