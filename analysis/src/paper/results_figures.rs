@@ -13,7 +13,7 @@
 //! The first two need the open run as the reference (`versus_open`); the last needs a run other
 //! than `open`. Figures without data are left out.
 
-use super::scenario_figures::{controller_label, controller_style};
+use super::scenario_figures::{controller_label, controller_style, save_figures, ReportError};
 use crate::evaluate::{Results, RunResult};
 use crate::figures::{bar_figure, BarGroup, BarPanel, Figure, FigureError};
 use std::path::{Path, PathBuf};
@@ -38,12 +38,8 @@ pub enum ResultsError {
         #[source]
         source: serde_json::Error,
     },
-    #[error("figure `{stem}`: {source}")]
-    Figure {
-        stem: &'static str,
-        #[source]
-        source: FigureError,
-    },
+    #[error(transparent)]
+    Figure(#[from] ReportError),
 }
 
 /// Read a RESULTS.json written by `avc analyze`.
@@ -227,14 +223,8 @@ pub fn write_results_figures(r: &Results, out: &Path) -> Result<Vec<PathBuf>, Re
         ),
         ("actuators", actuators_figure(r, &title("actuator use"))),
     ];
-    let mut files = Vec::new();
-    for (stem, fig) in figs {
-        let Some(fig) = fig else { continue };
-        let saved = fig
-            .and_then(|f| f.save(&out.join(stem)))
-            .map_err(|source| ResultsError::Figure { stem, source })?;
-        files.push(saved.png);
-        files.push(saved.svg);
-    }
-    Ok(files)
+    let drawn = figs
+        .into_iter()
+        .filter_map(|(stem, fig)| fig.map(|f| (stem, f)));
+    Ok(save_figures(drawn, out)?)
 }

@@ -893,6 +893,15 @@ pub fn write_report(
             ),
         ));
     }
+    save_figures(figs, out)
+}
+
+/// Write each figure as `<out>/<stem>.png` and `.svg` ([`Figure::save`]); the files written, or
+/// the first figure that could not be drawn or written.
+pub(crate) fn save_figures(
+    figs: impl IntoIterator<Item = (&'static str, Result<Figure, FigureError>)>,
+    out: &std::path::Path,
+) -> Result<Vec<std::path::PathBuf>, ReportError> {
     let mut files = Vec::new();
     for (stem, fig) in figs {
         let saved = fig
