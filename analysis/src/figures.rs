@@ -1343,7 +1343,7 @@ pub fn xy_figure(title: &str, panels: &[XyPanel]) -> Result<Figure, FigureError>
 }
 
 /// Grouped bar charts, one panel per [`BarPanel`]: in each category the groups' bars side by
-/// side in group order (together 80 % of the category's width), each value written at its
+/// side in group order (together 80 % of the category's width, a bar at most 35 %), each value written at its
 /// bar's end where it fits, the legend above the panel, a grey cross on the zero line where a
 /// group has no value, the reference line dashed (a legend entry). The vertical range is the
 /// data's, 0 and the reference included, padded by 12 % where value labels sit, else 5 %.
@@ -1378,12 +1378,13 @@ pub fn bar_figure(title: &str, panels: &[BarPanel]) -> Result<Figure, FigureErro
             x,
             Axis::new(Some(bp.ylabel), Scale::Linear, extent),
         );
-        let width = 0.8 / bp.groups.len() as f64;
+        let groups = bp.groups.len() as f64;
+        let width = (0.8 / groups).min(0.35);
         let mut missing = Vec::new();
         for (g, group) in bp.groups.iter().enumerate() {
             check_len(group.name, n, group.values.len())?;
             let xs: Vec<f64> = (0..n)
-                .map(|k| k as f64 - 0.4 + (g as f64 + 0.5) * width)
+                .map(|k| k as f64 + (g as f64 + 0.5 - 0.5 * groups) * width)
                 .collect();
             let ys: Vec<f64> = group.values.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
             missing.extend(
