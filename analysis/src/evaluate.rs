@@ -26,6 +26,7 @@ use avc_ident::spectral::{
     estimate_frf, Detrend, Estimator, FrfEstimate, Overlap, SpectralError, WelchConfig,
 };
 use avc_ident::window::Window;
+use serde::Deserialize;
 
 /// Relative tolerance on the actuator limit for saturation and violation counts.
 pub const SAT_TOL: f64 = 1e-9;
@@ -75,7 +76,7 @@ pub fn rms(x: &[f64]) -> Result<f64, EvalError> {
 }
 
 /// How an actuator signal used its limit.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Saturation {
     /// Largest |u| (V).
     pub max_abs: f64,
@@ -113,7 +114,7 @@ pub fn saturation(u: &[f64], u_max: f64, fs_hz: f64) -> Result<Saturation, EvalE
 }
 
 /// Mean, standard deviation and largest magnitude of a signal (e.g. the observer output error).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stats {
     pub mean: f64,
     pub std: f64,
@@ -136,7 +137,7 @@ pub fn stats(x: &[f64]) -> Result<Stats, EvalError> {
 }
 
 /// The FRF peak near one mode, open and closed loop.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModeAttenuation {
     /// The mode's nominal frequency (Hz).
     pub freq_hz: f64,
@@ -315,17 +316,23 @@ pub const MIN_MODE_COHERENCE: f64 = 0.25;
 pub const BAND_EDGE_GUARD: f64 = 0.05;
 
 /// One manifest mode of a run, judged against what the disturbance excites.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModeResult {
     /// The mode's nominal frequency (Hz).
     pub freq_hz: f64,
     /// Median open-loop coherence disturbance -> output over the mode's search window (NaN when
-    /// the open-loop FRF carries no coherence).
+    /// the open-loop FRF carries no coherence; JSON null, read back as NaN).
+    #[serde(deserialize_with = "null_as_nan")]
     pub open_coherence: f64,
     /// Whether the run excited the mode ([`mode_excited`]).
     pub excited: bool,
     /// [`attenuation_per_mode`] at the mode when excited; `None` (JSON null) otherwise.
     pub attenuation: Option<ModeAttenuation>,
+}
+
+/// A number that JSON holds as null when it was NaN (serde_json writes non-finite numbers so).
+fn null_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Option::<f64>::deserialize(d).map(|v| v.unwrap_or(f64::NAN))
 }
 
 impl ModeResult {
@@ -557,7 +564,7 @@ pub fn auto_nperseg(len: usize) -> Option<usize> {
 }
 
 /// Saturation statistics of one named actuator.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ActuatorUse {
     pub actuator: String,
     #[serde(flatten)]
@@ -565,7 +572,7 @@ pub struct ActuatorUse {
 }
 
 /// A band where the closed loop amplifies: `[start_hz, end_hz]`, worst amplification in dB.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AmplificationBand {
     pub start_hz: f64,
     pub end_hz: f64,
@@ -573,7 +580,7 @@ pub struct AmplificationBand {
 }
 
 /// Summary of the ordinary coherence disturbance -> output over the FRF band.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CoherenceSummary {
     pub min: f64,
     pub median: f64,
@@ -582,7 +589,7 @@ pub struct CoherenceSummary {
 }
 
 /// The comparison of a run with the open-loop run (absent for the open run itself).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VersusOpen {
     /// Time-domain output RMS divided by the open run's.
     pub rms_ratio: f64,
@@ -596,7 +603,7 @@ pub struct VersusOpen {
 }
 
 /// The evaluation of one controller's run.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunResult {
     pub controller: String,
     /// Time-domain RMS of the output.
@@ -612,7 +619,7 @@ pub struct RunResult {
 }
 
 /// The evaluation of a whole run set, deterministic (no timings, manifest order).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Results {
     pub scenario: String,
     pub disturbance: String,
@@ -880,7 +887,7 @@ pub const AWAY_GUARD_LINES: usize = 2;
 pub const COHERENCE_REQUIRED: f64 = 0.9;
 
 /// The coherence of one band away from resonances and anti-resonances.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AwayCoherence {
     pub start_hz: f64,
     pub end_hz: f64,
@@ -977,6 +984,20 @@ pub fn coherence_away(est: &FrfEstimate) -> Vec<AwayCoherence> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_nan_coherence_survives_json_as_null() {
+        let m = ModeResult {
+            freq_hz: 16.1,
+            open_coherence: f64::NAN,
+            excited: false,
+            attenuation: None,
+        };
+        let json = serde_json::to_string(&m).unwrap();
+        assert!(json.contains("\"open_coherence\":null"), "{json}");
+        let back: ModeResult = serde_json::from_str(&json).unwrap();
+        assert!(back.open_coherence.is_nan() && back.attenuation.is_none());
+    }
     use faer::Mat;
     use num_complex::Complex64;
 
