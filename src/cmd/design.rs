@@ -171,4 +171,21 @@ mod tests {
         assert_eq!(c.constraints.umax, vec![200.0]);
         assert!(toml::from_str::<DesignConfig>("[mpc]\nhorizn = 3\n").is_err());
     }
+
+    /// `datasets/rig/design.toml` (the README's step-by-step pipeline) holds the rig settings
+    /// `avc paper` derives from the rig (`analysis::paper::stages::design`).
+    #[test]
+    fn the_rig_design_settings_match_avc_paper() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/datasets/rig/design.toml");
+        let c: DesignConfig = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let rig = avc_analysis::rig::config::RigConfig::default();
+        let gain = rig.amplifier.gain;
+        let defaults = DesignConfig::default();
+        assert_eq!(c.constraints.umax, vec![rig.amplifier.limit_v / gain]);
+        assert_eq!(c.mpc.r_weight, defaults.mpc.r_weight * gain * gain);
+        assert_eq!(
+            c.observer.rf,
+            avc_analysis::paper::stages::SPILLOVER_SAFE_RF
+        );
+    }
 }
