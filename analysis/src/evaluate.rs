@@ -169,6 +169,14 @@ fn channel(
     }
 }
 
+/// The (frequency, magnitude) pair of largest magnitude (the first of equal ones).
+fn largest(lines: impl Iterator<Item = (f64, f64)>) -> Option<(f64, f64)> {
+    lines.fold(None, |best: Option<(f64, f64)>, (f, m)| match best {
+        Some((_, bm)) if bm >= m => best,
+        _ => Some((f, m)),
+    })
+}
+
 /// Largest |H_ij| over the lines in `[lo, hi]`: (frequency, magnitude).
 fn peak(
     frf: &Frf,
@@ -178,21 +186,19 @@ fn peak(
     lo: f64,
     hi: f64,
 ) -> Result<(f64, f64), EvalError> {
-    frf.freqs_hz()
-        .iter()
-        .zip(frf.h())
-        .filter(|(f, _)| **f >= lo && **f <= hi)
-        .map(|(f, h)| (*f, h[ij].norm()))
-        .fold(None, |best: Option<(f64, f64)>, (f, m)| match best {
-            Some((_, bm)) if bm >= m => best,
-            _ => Some((f, m)),
-        })
-        .ok_or(EvalError::NoLinesNearMode {
-            which,
-            freq_hz,
-            lo,
-            hi,
-        })
+    largest(
+        frf.freqs_hz()
+            .iter()
+            .zip(frf.h())
+            .filter(|(f, _)| **f >= lo && **f <= hi)
+            .map(|(f, h)| (*f, h[ij].norm())),
+    )
+    .ok_or(EvalError::NoLinesNearMode {
+        which,
+        freq_hz,
+        lo,
+        hi,
+    })
 }
 
 /// Largest closed-loop |H_ij| over the lines in `[lo, hi]` whose coherence is at least
@@ -207,17 +213,14 @@ fn coherent_peak(
     hi: f64,
 ) -> Result<(f64, f64), EvalError> {
     if let Some(coh) = frf.coherence() {
-        let best = frf
-            .freqs_hz()
-            .iter()
-            .zip(frf.h())
-            .zip(coh)
-            .filter(|((f, _), g)| **f >= lo && **f <= hi && g[ij] >= MIN_MODE_COHERENCE)
-            .map(|((f, h), _)| (*f, h[ij].norm()))
-            .fold(None, |best: Option<(f64, f64)>, (f, m)| match best {
-                Some((_, bm)) if bm >= m => best,
-                _ => Some((f, m)),
-            });
+        let best = largest(
+            frf.freqs_hz()
+                .iter()
+                .zip(frf.h())
+                .zip(coh)
+                .filter(|((f, _), g)| **f >= lo && **f <= hi && g[ij] >= MIN_MODE_COHERENCE)
+                .map(|((f, h), _)| (*f, h[ij].norm())),
+        );
         if let Some(b) = best {
             return Ok(b);
         }

@@ -107,6 +107,18 @@ pub enum RolloutError {
     NoOverload,
 }
 
+/// `[B H]`: the control and the disturbance inputs side by side.
+fn input_matrix(b: &Mat<f64>, h: &Mat<f64>) -> Mat<f64> {
+    let m = b.ncols();
+    Mat::from_fn(b.nrows(), m + h.ncols(), |i, j| {
+        if j < m {
+            b[(i, j)]
+        } else {
+            h[(i, j - m)]
+        }
+    })
+}
+
 /// Share of the limit that the fallback's linear loop uses against the overload force
 /// ([`Overload::input_weight`]): it reaches the limit at about `F_o / 0.9`.
 pub const LINEAR_SHARE: f64 = 0.9;
@@ -168,17 +180,7 @@ impl Overload {
     ) -> Result<Self, RolloutError> {
         let (n, m, p, r) = (a.nrows(), b.ncols(), c.nrows(), h.ncols());
         // inputs [B H], outputs [C; I]: the output and the state responses in one evaluation
-        let inputs = Mat::from_fn(
-            n,
-            m + r,
-            |i, j| {
-                if j < m {
-                    b[(i, j)]
-                } else {
-                    h[(i, j - m)]
-                }
-            },
-        );
+        let inputs = input_matrix(b, h);
         let outputs = Mat::from_fn(p + n, n, |i, j| {
             if i < p {
                 c[(i, j)]
@@ -331,13 +333,7 @@ impl RolloutFallback {
             box_rows[(m + i, i)] = -1.0;
         }
         let qp = Hildreth::new(&e, &box_rows, HildrethSettings::default())?;
-        let bh = Mat::from_fn(n, m + h.ncols(), |i, j| {
-            if j < m {
-                b[(i, j)]
-            } else {
-                h[(i, j - m)]
-            }
-        });
+        let bh = input_matrix(b, h);
         let (qf_b, qf_i, rf) = observer;
         let tuning = KalmanTuning::input_shaped(&bh, c.nrows(), qf_b, qf_i, rf, 1.0);
         let qf = &tuning.qf + h * h.transpose() * faer::Scale(overload.process_variance(a)?);
