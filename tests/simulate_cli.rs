@@ -17,16 +17,11 @@ fn dir(name: &str) -> PathBuf {
     d
 }
 
-/// `avc design` on the identified rig plant with the rig's settings (see
-/// `analysis/tests/experiments.rs`).
+/// `avc design` on the identified rig plant with the rig's settings
+/// (`datasets/rig/design.toml`, the README's pipeline).
 fn design(d: &Path) -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let config = d.join("rig.toml");
-    std::fs::write(
-        &config,
-        "[constraints]\numax = [2.0]\n[mpc]\nr_weight = 30.0\n[observer]\nrf = 2.0\n",
-    )
-    .unwrap();
+    let config = root.join("datasets/rig/design.toml");
     let out = d.join("design.json");
     let o = avc(&[
         "design",

@@ -2,10 +2,10 @@
 //!
 //! The design: the 6-state plant identified from `datasets/rig/plant_frf.csv` (`avc identify
 //! --order 6 --fmax 250 --inputs piezo1,piezo2,shaker --d-zero`, copied to `tests/data/`; inputs
-//! in DAQ volts), the paper's disturbance generator S, and the settings the rig needs:
-//! `umax = 2` (200 V at the patches through the gain-100 amplifier), `r_weight = 30` (the
-//! paper's 3e-3 per actuator volt squared, in DAQ volts) and `rf = 2` (a slower observer: with the
-//! paper's 2e-4 the loop destabilises the truth's unmodelled 416 Hz mode).
+//! in DAQ volts), the paper's disturbance generator S, and the rig settings of
+//! `datasets/rig/design.toml` (`umax = 2`: 200 V at the patches through the gain-100 amplifier;
+//! `r_weight = 30`: the paper's 3e-3 per actuator volt squared, in DAQ volts; `rf = 2`: a slower
+//! observer, with the paper's 2e-4 the loop destabilises the truth's unmodelled modes).
 
 use avc_analysis::evaluate::{
     closed_loop_frfs, controller_frfs, evaluate_runs, AnalyzeSettings, AWAY_BANDS_HZ,
@@ -23,10 +23,8 @@ fn design() -> RepetitiveDesign {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let plant = read_model(&root.join("tests/data/rig_plant.json")).unwrap();
     let dist = read_model(&root.join("../datasets/appendix_a/disturbance.json")).unwrap();
-    let mut config = DesignConfig::default();
-    config.constraints.umax = vec![2.0];
-    config.mpc.r_weight = 30.0;
-    config.observer.rf = 2.0;
+    let settings = std::fs::read_to_string(root.join("../datasets/rig/design.toml")).unwrap();
+    let config: DesignConfig = toml::from_str(&settings).unwrap();
     RepetitiveDesign::new(&plant, &dist, &config).unwrap()
 }
 

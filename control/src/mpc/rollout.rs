@@ -152,8 +152,6 @@ pub struct RolloutFallback {
     f: DVector<f64>,
     b: Vec<f64>,
     u: Vec<f64>,
-    overload_force: f64,
-    input_weight: f64,
 }
 
 /// The weakest overload of the internal model's frequencies: the force `F_o` and the plant
@@ -348,19 +346,7 @@ impl RolloutFallback {
             f: DVector::zeros(m),
             b: bounds,
             u: vec![0.0; m],
-            overload_force: overload.force,
-            input_weight: rho,
         })
-    }
-
-    /// The overload force `F_o` (disturbance units; module documentation).
-    pub fn overload_force(&self) -> f64 {
-        self.overload_force
-    }
-
-    /// The input weight `rho` of the rollout's stage cost (output weight 1).
-    pub fn input_weight(&self) -> f64 {
-        self.input_weight
     }
 
     /// Back to the initial state.
