@@ -78,6 +78,8 @@ fn bench(c: &mut Criterion) {
             seed: 1,
             output_delay: 0,
             input_delay: 0,
+            output_range: f64::INFINITY,
+            slew_per_step: f64::INFINITY,
         },
     )
     .unwrap();

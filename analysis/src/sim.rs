@@ -7,12 +7,13 @@
 //!
 //! 1. `y(k) = C x(k) + D_u v(k-1) + D_w w(k) + n_m(k)`: the sensor samples before the new
 //!    command goes out, so a feedthrough `D_u` sees the voltage `v(k-1)` still held by the DAC
-//!    (`v(-1) = 0`); `n_m` is white Gaussian sensor noise.
+//!    (`v(-1) = 0`); `n_m` is white Gaussian sensor noise; the result is clipped to the sensors'
+//!    range `output_range`.
 //! 2. The controller reads `y(k - d_y)` (output delay `d_y` whole samples, zeros before the
 //!    start) and writes its command `u(k)`.
 //! 3. The amplifier applies `v(k) = clamp(u(k - d_u) + n_i(k), -u_max, u_max)` (input delay `d_u`
-//!    samples, white Gaussian input noise `n_i`, paper Fig. 2): the limit holds whatever the
-//!    controller asks for.
+//!    samples, white Gaussian input noise `n_i`, paper Fig. 2), moved by at most `slew_per_step`
+//!    from `v(k-1)`: the limit holds whatever the controller asks for.
 //! 4. `x(k+1) = A x(k) + B_u v(k) + B_w w(k)`.
 //!
 //! Noise is seeded: ChaCha8 (`seed_from_u64(seed)`) with stream 1 for the sensor and stream 2
@@ -98,6 +99,14 @@ pub struct Setup {
     pub output_delay: usize,
     /// Whole samples between the controller and the amplifier.
     pub input_delay: usize,
+    /// Measuring range of the sensors: each measured output is clipped to
+    /// `[-output_range, output_range]` after its noise (> 0; `f64::INFINITY`: no clip).
+    pub output_range: f64,
+    /// Slew limit of the amplifier: the applied voltage changes by at most this much from one
+    /// step to the next (V per step, > 0; `f64::INFINITY`: none). The shape of the slewing edge
+    /// inside the sample is not modelled: the limit matters when it is below the largest step a
+    /// command makes.
+    pub slew_per_step: f64,
 }
 
 /// What a recorded channel holds.
@@ -288,12 +297,18 @@ impl ClosedLoop {
                 return Err(SimError::DuplicateInput((*name).clone()));
             }
         }
-        if setup.u_max.is_nan() || setup.u_max <= 0.0 {
-            return Err(SimError::BadSetting {
-                field: "u_max",
-                problem: "must be > 0",
-                value: setup.u_max,
-            });
+        for (field, value) in [
+            ("u_max", setup.u_max),
+            ("output_range", setup.output_range),
+            ("slew_per_step", setup.slew_per_step),
+        ] {
+            if value.is_nan() || value <= 0.0 {
+                return Err(SimError::BadSetting {
+                    field,
+                    problem: "must be > 0",
+                    value,
+                });
+            }
         }
         for (field, value) in [
             ("sensor_noise_rms", setup.sensor_noise_rms),
@@ -447,6 +462,9 @@ impl ClosedLoop {
                     *yi += s.sensor_noise_rms * rng_sensor.sample::<f64, _>(StandardNormal);
                 }
             }
+            for yi in y.iter_mut() {
+                *yi = yi.clamp(-s.output_range, s.output_range);
+            }
             // 2. the controller sees y(k - d_y): the ring's oldest slot (zeros before the start)
             let slot_y = k % (dy + 1);
             y_line[slot_y * p..(slot_y + 1) * p].copy_from_slice(&y);
@@ -472,7 +490,12 @@ impl ClosedLoop {
                 } else {
                     0.0
                 };
-                *vj = (cmd + noise).clamp(-s.u_max, s.u_max);
+                let limited = (cmd + noise).clamp(-s.u_max, s.u_max);
+                *vj = if s.slew_per_step.is_finite() && vj.is_finite() {
+                    limited.clamp(*vj - s.slew_per_step, *vj + s.slew_per_step)
+                } else {
+                    limited
+                };
             }
             // 4. state update
             x_next.fill(0.0);
@@ -590,6 +613,8 @@ mod tests {
             seed: 1,
             output_delay,
             input_delay,
+            output_range: f64::INFINITY,
+            slew_per_step: f64::INFINITY,
         }
     }
 

@@ -49,6 +49,8 @@ fn allocations_do_not_grow_with_the_number_of_steps() {
         seed: 3,
         output_delay: 2,
         input_delay: 1,
+        output_range: f64::INFINITY,
+        slew_per_step: f64::INFINITY,
     };
     let sim = ClosedLoop::new(&plant, setup).unwrap();
     let count = |steps: usize| {

@@ -7,6 +7,7 @@
 
 use crate::internal_model::{AugmentedSystem, InternalModel, InternalModelError, ModeSelection};
 use crate::kalman::{steady_state, KalmanError, KalmanTuning};
+use crate::modal_weights::{mode_projectors, process_noise};
 use crate::mpc::constraints::{ConstraintError, ConstraintSettings, InputConstraints};
 use crate::mpc::design::{MpcDesign, MpcDesignError, MpcSettings};
 use crate::mpc::rollout::SaturationSettings;
@@ -20,7 +21,7 @@ use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 
 /// Observer tuning (paper Section 4): `Qf = qf_b B_aug B_aug^T + qf_i I`, `Rf = rf I`,
-/// `Pf0 = pf0 I`.
+/// `Pf0 = pf0 I`, plus optional mode-dependent process noise ([`crate::modal_weights`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ObserverSettings {
@@ -34,6 +35,9 @@ pub struct ObserverSettings {
     pub pf0: f64,
     /// Run the time-varying gains of eq. (8) from `Pf0` (true) or the steady-state gain only.
     pub time_varying: bool,
+    /// Extra process noise per oscillatory mode of the plant, by increasing frequency
+    /// ([`crate::modal_weights::process_noise`]): `Qf += sum_i v_i (Pi_i B)(Pi_i B)^T`.
+    pub mode_weights: Vec<f64>,
 }
 
 impl Default for ObserverSettings {
@@ -44,6 +48,7 @@ impl Default for ObserverSettings {
             rf: 2e-4,
             pf0: 1e-4,
             time_varying: true,
+            mode_weights: Vec::new(),
         }
     }
 }
@@ -76,7 +81,9 @@ impl Default for DrcSettings {
 pub struct DesignConfig {
     /// Sample time in seconds (the paper: 500 us).
     pub ts: f64,
-    /// `full` or comma-separated mode labels (default `osc103.86`).
+    /// The internal model's modes ([`ModeSelection::parse`]): `first-mode` (default: the
+    /// generator pair nearest the plant's first mode), `nearest:<Hz>,...`, `full`, `none`, or
+    /// mode labels such as `osc103.86`.
     pub internal_model: String,
     /// Plant inputs that carry the disturbance (the columns of H); the others are actuators.
     pub disturbance_inputs: Vec<String>,
@@ -96,7 +103,7 @@ impl Default for DesignConfig {
     fn default() -> Self {
         DesignConfig {
             ts: 500e-6,
-            internal_model: "osc103.86".to_string(),
+            internal_model: "first-mode".to_string(),
             disturbance_inputs: vec!["shaker".to_string()],
             mpc: MpcSettings::default(),
             constraints: ConstraintSettings::default(),
@@ -275,13 +282,21 @@ impl RepetitiveDesign {
             }
         }
         let dp = DiscretePlant::new(plant, config.ts, &config.disturbance_inputs)?;
-        let selection = ModeSelection::parse(&config.internal_model)?;
+        let selection = match ModeSelection::parse(&config.internal_model)? {
+            ModeSelection::FirstPlantMode => ModeSelection::Nearest(vec![first_mode_hz(&dp.sys)?]),
+            s => s,
+        };
         let gamma = InternalModel::from_generator(disturbance, config.ts, &selection)?;
         let aug = AugmentedSystem::new(&dp.sys, gamma)?;
         let mpc = MpcDesign::new(&aug, &config.mpc)?;
         let constraints = InputConstraints::new(&mpc, &aug.gamma, &config.constraints)?;
-        let kalman_tuning =
+        let mut kalman_tuning =
             KalmanTuning::input_shaped(&aug.b, aug.noutputs(), o.qf_b, o.qf_i, o.rf, o.pf0);
+        if o.mode_weights.iter().any(|v| *v != 0.0) {
+            let modes = mode_projectors(dp.sys.a()).map_err(MpcDesignError::from)?;
+            kalman_tuning.qf += process_noise(dp.sys.b(), &modes, &o.mode_weights, aug.nstates())
+                .map_err(MpcDesignError::from)?;
+        }
         let kf = steady_state(&aug.a, &aug.c, &kalman_tuning.qf, &kalman_tuning.rf)?;
         let kalman_gain = kf.gains.predictor;
         let observer_eigenvalues = kf.observer_poles;
@@ -304,6 +319,17 @@ impl RepetitiveDesign {
             },
         })
     }
+}
+
+/// The frequency (Hz) of the lowest oscillatory mode of a discrete plant.
+fn first_mode_hz(plant: &StateSpace) -> Result<f64, DesignError> {
+    plant
+        .modes()?
+        .iter()
+        .filter(|m| !m.real && m.freq_hz > 0.0)
+        .map(|m| m.freq_hz)
+        .min_by(f64::total_cmp)
+        .ok_or(DesignError::InternalModel(InternalModelError::NoPlantMode))
 }
 
 /// Spectral radius of the complete linear loop of [`full_loop_matrix`], from its factors: by

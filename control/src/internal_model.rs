@@ -39,6 +39,12 @@ pub enum InternalModelError {
     /// No mode selected.
     #[error("the internal model selects no mode")]
     Empty,
+    /// `first-mode` must be resolved against the plant before the generator is searched.
+    #[error("internal model `first-mode` needs the design plant's first mode (resolve it first)")]
+    Unresolved,
+    /// The plant has no oscillatory mode to place the internal model at.
+    #[error("internal model `first-mode`: the plant has no oscillatory mode")]
+    NoPlantMode,
     /// The eigenvalue or singular value solver failed.
     #[error("{0}: eigenvalue/singular value computation did not converge")]
     Numerics(&'static str),
@@ -66,7 +72,16 @@ pub enum ModeSelection {
     Full,
     /// The listed modes, by label: `osc<w>` for the pair with continuous poles `s = sigma +- j w`
     /// (w in rad/s), `real<sigma>` for the real pole `s = -sigma`. A label matches within 0.5 %.
+    /// Labels name one generator's modes: use them for a design on a known generator.
     Modes(Vec<String>),
+    /// The oscillatory pairs nearest the given frequencies (Hz; `nearest:16.1,77`), one pair per
+    /// frequency: a selection that carries to another beam's generator.
+    Nearest(Vec<f64>),
+    /// The oscillatory pair nearest the design plant's first (lowest) oscillatory mode
+    /// (`first-mode`, the default): the design resolves it to [`ModeSelection::Nearest`].
+    FirstPlantMode,
+    /// No internal model (`none`): `Gamma = 1`, the augmented system is the plant itself.
+    None,
 }
 
 impl ModeSelection {
@@ -75,11 +90,26 @@ impl ModeSelection {
         ModeSelection::Modes(vec!["osc103.86".to_string()])
     }
 
-    /// Parse `full` or a comma-separated list of labels.
+    /// Parse `full`, `none`, `first-mode`, `nearest:<Hz>[,<Hz>...]` or a comma-separated list of
+    /// labels.
     pub fn parse(s: &str) -> Result<Self, InternalModelError> {
         let s = s.trim();
-        if s == "full" {
-            return Ok(ModeSelection::Full);
+        match s {
+            "full" => return Ok(ModeSelection::Full),
+            "none" => return Ok(ModeSelection::None),
+            "first-mode" => return Ok(ModeSelection::FirstPlantMode),
+            _ => {}
+        }
+        if let Some(list) = s.strip_prefix("nearest:") {
+            let freqs: Vec<f64> = list
+                .split(',')
+                .map(|t| t.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| InternalModelError::BadModeLabel(s.to_string()))?;
+            if freqs.is_empty() || freqs.iter().any(|f| !(f.is_finite() && *f > 0.0)) {
+                return Err(InternalModelError::BadModeLabel(s.to_string()));
+            }
+            return Ok(ModeSelection::Nearest(freqs));
         }
         let labels: Vec<String> = s
             .split(',')
@@ -95,11 +125,20 @@ impl ModeSelection {
         Ok(ModeSelection::Modes(labels))
     }
 
-    /// `full` or the comma-separated labels (the inverse of [`ModeSelection::parse`]).
+    /// The text form (the inverse of [`ModeSelection::parse`]).
     pub fn label(&self) -> String {
         match self {
             ModeSelection::Full => "full".to_string(),
             ModeSelection::Modes(l) => l.join(","),
+            ModeSelection::Nearest(f) => format!(
+                "nearest:{}",
+                f.iter()
+                    .map(|v| v.to_string())
+                    .collect::<Vec<_>>()
+                    .join(",")
+            ),
+            ModeSelection::FirstPlantMode => "first-mode".to_string(),
+            ModeSelection::None => "none".to_string(),
         }
     }
 }
@@ -219,11 +258,34 @@ impl InternalModel {
         };
         let all = generator_modes(&sd, ts)?;
         let chosen: Vec<&GeneratorMode> = match selection {
+            ModeSelection::None => {
+                return Ok(InternalModel {
+                    coeffs: vec![1.0],
+                    roots: Vec::new(),
+                    modes: Vec::new(),
+                })
+            }
             ModeSelection::Full => all.iter().collect(),
             ModeSelection::Modes(labels) => labels
                 .iter()
                 .map(|l| find_mode(&all, l))
                 .collect::<Result<_, _>>()?,
+            ModeSelection::Nearest(freqs) => {
+                let mut chosen: Vec<&GeneratorMode> = Vec::new();
+                for &f in freqs {
+                    let m = nearest_pair(&all, f, ts).ok_or_else(|| {
+                        InternalModelError::UnknownMode {
+                            label: format!("nearest:{f}"),
+                            available: labels(&all),
+                        }
+                    })?;
+                    if !chosen.iter().any(|c| c.label == m.label) {
+                        chosen.push(m);
+                    }
+                }
+                chosen
+            }
+            ModeSelection::FirstPlantMode => return Err(InternalModelError::Unresolved),
         };
         if chosen.is_empty() {
             return Err(InternalModelError::Empty);
@@ -279,12 +341,23 @@ fn find_mode<'a>(
         .map(|(m, _)| m)
         .ok_or_else(|| InternalModelError::UnknownMode {
             label: label.to_string(),
-            available: all
-                .iter()
-                .map(|m| m.label.as_str())
-                .collect::<Vec<_>>()
-                .join(", "),
+            available: labels(all),
         })
+}
+
+fn labels(all: &[GeneratorMode]) -> String {
+    all.iter()
+        .map(|m| m.label.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The oscillatory pair whose continuous frequency `|Im s| / 2 pi` is nearest `f_hz`.
+fn nearest_pair(all: &[GeneratorMode], f_hz: f64, ts: f64) -> Option<&GeneratorMode> {
+    let freq = |m: &GeneratorMode| (m.poles[0].ln() / ts).im.abs() / (2.0 * std::f64::consts::PI);
+    all.iter()
+        .filter(|m| m.poles.len() == 2)
+        .min_by(|a, b| (freq(a) - f_hz).abs().total_cmp(&(freq(b) - f_hz).abs()))
 }
 
 /// Real coefficients `[1, c_1, ..., c_n]` of `prod (z - r_i)` (roots closed under conjugation).
@@ -342,7 +415,9 @@ impl AugmentedSystem {
         }
         for r in 0..p {
             for j in 0..n {
-                a[(n + r, j)] = plant.c()[(r, j)];
+                if nw > 0 {
+                    a[(n + r, j)] = plant.c()[(r, j)];
+                }
                 c[(r, j)] = plant.c()[(r, j)];
             }
             for i in 1..=nw {

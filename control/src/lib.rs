@@ -6,6 +6,7 @@
 //! - [`rls`]: the RLS disturbance estimator and feed-forward of the paper's section 2.6;
 //! - [`internal_model`]: Gamma(q^-1) from the disturbance generator and the augmented system (eq. 6);
 //! - [`laguerre`]: Wang's discrete Laguerre networks (eq. 13-15);
+//! - [`modal_weights`]: mode-dependent controller and observer weights (spectral projectors);
 //! - [`mpc`]: the repetitive Laguerre MPC: offline design, input constraints, online controller;
 //! - [`design`]: the complete design of `avc design` and its JSON;
 //! - [`design_file`]: reading a design JSON back (rebuilt from its stored models, checked);
@@ -23,6 +24,7 @@ pub mod internal_model;
 pub mod kalman;
 pub mod laguerre;
 pub mod lqg;
+pub mod modal_weights;
 pub mod mpc;
 pub mod pid;
 pub mod qp;

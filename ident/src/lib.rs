@@ -1,6 +1,7 @@
 //! `avc-ident`: from measurements to models.
 //!
 //! - [`lti`]: the [`lti::StateSpace`] model, poles and modes, frequency response;
+//! - [`connect`]: series and block-diagonal interconnection of models;
 //! - [`discretize`]: ZOH (Van Loan) and Tustin discretisation, the matrix exponential;
 //! - [`modal`]: real modal (block-diagonal) form after Gawronski;
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
@@ -14,6 +15,7 @@
 //! - [`import`]: FRFs and time records from CSV, UFF or MAT files, by extension or format;
 //! - [`fsio`]: atomic output files.
 
+pub mod connect;
 pub mod discretize;
 pub mod freqresp;
 pub mod frf;

@@ -27,7 +27,7 @@ use avc_control::design::RepetitiveDesign;
 use avc_control::lqg::{Lqg, LqgSettings};
 use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions, SaturationHandling};
 use avc_control::pid::{Pid, PidSettings};
-use avc_ident::discretize::{c2d, Method};
+use avc_ident::discretize::c2d_zoh_delayed;
 use avc_ident::lti::StateSpace;
 use faer::Mat;
 use std::cell::OnceCell;
@@ -150,6 +150,17 @@ pub fn cancelling_force(
         .fold(f64::INFINITY, f64::min))
 }
 
+/// A delay of `delay_s` as whole samples of `ts` and the remaining fraction (s, in `[0, ts)`).
+fn split_delay(delay_s: f64, ts: f64) -> (usize, f64) {
+    let whole = (delay_s / ts + 1e-9).floor();
+    let fraction = (delay_s - whole * ts).max(0.0);
+    if fraction < 1e-12 * ts {
+        (whole as usize, 0.0)
+    } else {
+        (whole as usize, fraction.min(ts * (1.0 - 1e-12)))
+    }
+}
+
 /// A controller whose commands are multiplied by a fixed scale (design units -> actuator volts).
 pub(crate) struct Scaled {
     pub(crate) inner: Box<dyn Controller>,
@@ -183,8 +194,9 @@ impl Controller for Scaled {
 impl ExperimentContext {
     /// Build the context: truth model of `rig` at the design's period (ZOH), the simulator
     /// wiring (the design's actuators and outputs, the shaker as disturbance, the rig's LDV and
-    /// actuator noise with seed [`NOISE_SEED`], its delays rounded to whole samples, the
-    /// amplifier limit), the command scale, the amplitudes, and the baselines (tuned unless
+    /// actuator noise with seed [`NOISE_SEED`], the output delay rounded to whole samples, the
+    /// input and computation delays as whole samples plus a fraction in the delayed ZOH of the
+    /// actuator inputs, the LDV's range, the amplifier limit and slew rate), the command scale, the amplitudes, and the baselines (tuned unless
     /// `baselines` fixes them).
     pub fn new(
         rig: &RigConfig,
@@ -206,7 +218,15 @@ impl ExperimentContext {
             }
         }
         let patch_volts = actuator_volts(&truth.sys, gain)?;
-        let plant = c2d(&patch_volts, ts, Method::Zoh)?;
+        let (input_delay, fraction) = split_delay(rig.delay.input_s + rig.delay.computation_s, ts);
+        let delayed: Vec<usize> = design
+            .plant
+            .sys
+            .inputs()
+            .iter()
+            .filter_map(|a| patch_volts.inputs().iter().position(|n| n == a))
+            .collect();
+        let plant = c2d_zoh_delayed(&patch_volts, ts, fraction, &delayed)?;
         let noise = &rig.noise;
         let on = if noise.enabled { 1.0 } else { 0.0 };
         let setup = Setup {
@@ -218,7 +238,12 @@ impl ExperimentContext {
             input_noise_rms: on * noise.piezo_v * gain,
             seed: NOISE_SEED,
             output_delay: (rig.delay.output_s / ts).round() as usize,
-            input_delay: (rig.delay.input_s / ts).round() as usize,
+            input_delay,
+            output_range: rig
+                .sensors
+                .ldv_range_m_s
+                .min(rig.daq.range_v / rig.sensors.ldv_v_per_m_s),
+            slew_per_step: rig.amplifier.slew_v_per_us * 1e6 * ts,
         };
         // validate the wiring once
         ClosedLoop::new(&plant, setup.clone())?;

@@ -75,6 +75,25 @@ pub struct AmplifierConfig {
     pub gain: f64,
     /// Patch voltage limit (V), symmetric.
     pub limit_v: f64,
+    /// Small-signal -3 dB bandwidth into the patch capacitance (Hz): a first-order pole in the
+    /// truth model (`inf`: none).
+    pub bandwidth_hz: f64,
+    /// Slew rate at the patch (V/us): the output current limit over the patch capacitance. The
+    /// closed-loop simulation limits the change of the applied voltage per sample to
+    /// `slew ts` (`inf`: none).
+    pub slew_v_per_us: f64,
+}
+
+/// The anti-aliasing filter in front of the ADC on every sampled sensor channel (`ldv`, `force`,
+/// `acc`): a Butterworth low-pass (unity DC gain) in the truth model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AntiAliasingConfig {
+    pub enabled: bool,
+    /// Filter order (1..=8).
+    pub order: usize,
+    /// -3 dB cut-off (Hz).
+    pub cutoff_hz: f64,
 }
 
 /// The shaker and its attachment near the tip.
@@ -101,6 +120,11 @@ pub struct SensorsConfig {
     pub force_v_per_n: f64,
     /// Accelerometer output (V per m/s^2).
     pub acc_v_per_m_s2: f64,
+    /// The vibrometer decoder's output low-pass (Hz, second-order Butterworth; `inf`: none).
+    pub ldv_lowpass_hz: f64,
+    /// The decoder's measuring range (m/s, symmetric): its output clips there (and at the DAQ
+    /// range, whichever is smaller).
+    pub ldv_range_m_s: f64,
 }
 
 /// The data-acquisition converters.
@@ -133,12 +157,15 @@ pub struct NoiseConfig {
 }
 
 /// Pure delays of the hardware (s): commands reach the actuators `input_s` late, the sensors'
-/// samples are `output_s` old.
+/// samples are `output_s` old, and the real-time processor writes each command `computation_s`
+/// after the sample instant at which it read the sensors (its turnaround time; the excitation
+/// signals it generates in a measurement are written with the same lag).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DelayConfig {
     pub input_s: f64,
     pub output_s: f64,
+    pub computation_s: f64,
 }
 
 /// Excitation levels of the measurement experiments (rms of the band-limited random signals).
@@ -162,6 +189,7 @@ pub struct RigConfig {
     pub amplifier: AmplifierConfig,
     pub shaker: ShakerConfig,
     pub sensors: SensorsConfig,
+    pub anti_aliasing: AntiAliasingConfig,
     pub daq: DaqConfig,
     pub noise: NoiseConfig,
     pub delay: DelayConfig,
@@ -216,6 +244,22 @@ impl Default for AmplifierConfig {
         Self {
             gain: 100.0,
             limit_v: 200.0,
+            bandwidth_hz: 5000.0,
+            slew_v_per_us: 5.0,
+        }
+    }
+}
+
+impl Default for AntiAliasingConfig {
+    /// Fourth-order Butterworth at 800 Hz: the analyser convention fs / 2.56 at the 2048 Hz
+    /// measurement rate, and -31 dB at the first mode above the control rate's 1 kHz Nyquist
+    /// frequency (1944 Hz), which would otherwise fold to 56 Hz. A plug-in filter module of the
+    /// kind a bench puts between the vibrometer and a DAQ board without its own anti-aliasing.
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            order: 4,
+            cutoff_hz: 800.0,
         }
     }
 }
@@ -232,13 +276,17 @@ impl Default for ShakerConfig {
 
 impl Default for SensorsConfig {
     /// LDV at the free end, 20 mm/s per volt (a VH-1000-D range: +-0.2 m/s over the +-10 V DAQ);
-    /// B&K 8230-001 force sensor (22.5 mV/N) and B&K 4507 accelerometer (100 mV/g).
+    /// B&K 8230-001 force sensor (22.5 mV/N) and B&K 4507 accelerometer (100 mV/g). The decoder's
+    /// output filter: a digital-decoder vibrometer of this class passes some 20 kHz (a second-order
+    /// low-pass at 20 kHz stands for it: 0.7 degree of phase at 250 Hz).
     fn default() -> Self {
         Self {
             ldv_position_m: 0.440,
             ldv_v_per_m_s: 50.0,
             force_v_per_n: 0.0225,
             acc_v_per_m_s2: 0.1 / 9.80665,
+            ldv_lowpass_hz: 20_000.0,
+            ldv_range_m_s: 0.2,
         }
     }
 }
@@ -276,10 +324,14 @@ impl Default for NoiseConfig {
 }
 
 impl Default for DelayConfig {
+    /// No transport delays; a computation (turnaround) time of 100 us, a fifth of the paper's
+    /// 500 us period: reading two ADC channels, the observer, the MPC with its QP and writing two
+    /// DAC channels on a DS1005-class board.
     fn default() -> Self {
         Self {
             input_s: 0.0,
             output_s: 0.0,
+            computation_s: 100e-6,
         }
     }
 }
@@ -311,6 +363,7 @@ impl Default for RigConfig {
             amplifier: AmplifierConfig::default(),
             shaker: ShakerConfig::default(),
             sensors: SensorsConfig::default(),
+            anti_aliasing: AntiAliasingConfig::default(),
             daq: DaqConfig::default(),
             noise: NoiseConfig::default(),
             delay: DelayConfig::default(),
@@ -342,6 +395,8 @@ pub enum Problem {
     BadName(String),
     #[error("must be between 2 and 32, found {0}")]
     Bits(u32),
+    #[error("filter order must be between 1 and 8, found {0}")]
+    FilterOrder(usize),
 }
 
 /// Why a configuration file cannot be used; always names the file.
@@ -477,6 +532,13 @@ impl RigConfig {
         }
         positive("amplifier.gain", self.amplifier.gain)?;
         positive("amplifier.limit_v", self.amplifier.limit_v)?;
+        positive_or_inf("amplifier.bandwidth_hz", self.amplifier.bandwidth_hz)?;
+        positive_or_inf("amplifier.slew_v_per_us", self.amplifier.slew_v_per_us)?;
+        let aa = &self.anti_aliasing;
+        if !(1..=8).contains(&aa.order) {
+            return Err(("anti_aliasing.order".into(), Problem::FilterOrder(aa.order)));
+        }
+        positive("anti_aliasing.cutoff_hz", aa.cutoff_hz)?;
         on_beam("shaker.position_m", self.shaker.position_m, length)?;
         nonnegative("shaker.band_stiffness_n_m", self.shaker.band_stiffness_n_m)?;
         nonnegative("shaker.sensor_mass_kg", self.shaker.sensor_mass_kg)?;
@@ -485,6 +547,8 @@ impl RigConfig {
         positive("sensors.ldv_v_per_m_s", s.ldv_v_per_m_s)?;
         positive("sensors.force_v_per_n", s.force_v_per_n)?;
         positive("sensors.acc_v_per_m_s2", s.acc_v_per_m_s2)?;
+        positive_or_inf("sensors.ldv_lowpass_hz", s.ldv_lowpass_hz)?;
+        positive_or_inf("sensors.ldv_range_m_s", s.ldv_range_m_s)?;
         positive("daq.range_v", self.daq.range_v)?;
         if !(2..=32).contains(&self.daq.bits) {
             return Err(("daq.bits".into(), Problem::Bits(self.daq.bits)));
@@ -497,6 +561,7 @@ impl RigConfig {
         nonnegative("noise.shaker_n", n.shaker_n)?;
         nonnegative("delay.input_s", self.delay.input_s)?;
         nonnegative("delay.output_s", self.delay.output_s)?;
+        nonnegative("delay.computation_s", self.delay.computation_s)?;
         nonnegative("excitation.piezo_rms_v", self.excitation.piezo_rms_v)?;
         nonnegative("excitation.shaker_rms_n", self.excitation.shaker_rms_n)?;
         Ok(())
@@ -513,6 +578,14 @@ fn positive(field: &str, v: f64) -> Result<(), (String, Problem)> {
         Ok(())
     } else {
         Err((field.into(), Problem::NotPositive(v)))
+    }
+}
+
+fn positive_or_inf(field: &str, v: f64) -> Result<(), (String, Problem)> {
+    if v == f64::INFINITY {
+        Ok(())
+    } else {
+        positive(field, v)
     }
 }
 

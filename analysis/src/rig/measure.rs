@@ -14,7 +14,8 @@
 //!    own generator and is taken as commanded;
 //! 2. the amplifier limit (+-200 V at gain 100, i.e. +-2 V of command) clips the applied voltage;
 //! 3. actuator input noise is added to every applied input (driven or not);
-//! 4. the response to the applied inputs is delayed by the input plus output delays;
+//! 4. the response to the applied inputs is delayed by the input, output and computation delays
+//!    (the real-time processor generates the excitation, so its turnaround is in the FRF);
 //! 5. sensor noise is added to `ldv`, `force`, `acc`, which are turned into volts by their
 //!    sensitivities, digitised by the ADC and scaled back to m/s, N and m/s^2.
 //!
@@ -174,7 +175,7 @@ impl Experiment {
             commands.push(u);
             applied.push(a);
         }
-        let delay = config.delay.input_s + config.delay.output_s;
+        let delay = config.delay.input_s + config.delay.output_s + config.delay.computation_s;
         let mut outputs = periodic_response(&truth.sys, &applied, FS_HZ, delay)?;
         let s = &config.sensors;
         let sensor = |noise_rms: f64, volts_per_unit: f64| Sensor {
@@ -366,7 +367,8 @@ mod tests {
         config.noise.enabled = false;
         config.daq.quantise = false;
         config.delay.input_s = 1e-3;
-        config.delay.output_s = 0.5e-3;
+        config.delay.output_s = 0.4e-3;
+        config.delay.computation_s = 0.1e-3;
         let truth = TruthModel::new(&config).unwrap();
         let e = Experiment {
             band: Band {

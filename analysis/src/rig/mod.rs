@@ -3,6 +3,7 @@
 //! - [`config`]: the TOML configuration with the bench's defaults and named errors;
 //! - [`beam`]: the analytic Euler–Bernoulli cantilever modes (cancellation-free form);
 //! - [`patches`]: piezo patches (added stiffness and mass, bending-moment actuation);
+//! - [`chain`]: the signal chain around the structure (amplifier, decoder, anti-aliasing);
 //! - [`ritz`]: the modes of the beam with patches and shaker attachment (Rayleigh–Ritz);
 //! - [`truth`]: the continuous truth model as a `StateSpace` (inputs patches + shaker, outputs
 //!   LDV, force, acceleration);
@@ -51,6 +52,7 @@
 //! bench, not a measurement: `structure = "ideal"` gives the bare cantilever for analytic checks.
 
 pub mod beam;
+pub mod chain;
 pub mod config;
 pub mod dataset;
 pub mod excitation;

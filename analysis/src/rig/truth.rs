@@ -16,13 +16,18 @@
 //!   the shaker);
 //! - `acc`: acceleration at the attachment `sum psi_k(x_s) q_k''` (m/s^2, with feedthrough).
 //!
-//! The model is linear: the amplifier limit, the converters, the noise and the delays are applied
-//! by the experiments ([`super::measure`]), not here.
+//! [`TruthModel::beam`] is this structural model alone; [`TruthModel::sys`] is the bench: the
+//! structure inside its linear signal chain ([`super::chain`]: amplifier bandwidth, vibrometer
+//! decoder, anti-aliasing filters), with the same channel names. The model is linear: the
+//! amplifier limit and slew rate, the converters, the sensor range, the noise and the delays are
+//! applied by the experiments ([`super::measure`], [`crate::sim`]), not here.
 
 use super::beam::{Cantilever, Derivative};
+use super::chain::with_signal_chain;
 use super::config::{Problem, RigConfig, Structure};
 use super::patches::Patch;
 use super::ritz::{Attachment, RitzError, RitzModes};
+use avc_ident::connect::ConnectError;
 use avc_ident::lti::{Domain, LtiError, StateSpace};
 use faer::Mat;
 
@@ -42,13 +47,18 @@ pub enum TruthError {
     Ritz(#[from] RitzError),
     #[error(transparent)]
     Lti(#[from] LtiError),
+    #[error("signal chain: {0}")]
+    Chain(#[from] ConnectError),
 }
 
 /// The truth model and what it was made of.
 #[derive(Clone, Debug)]
 pub struct TruthModel {
-    /// Continuous model: inputs = patches (DAQ V) then `shaker` (N); outputs `ldv`, `force`, `acc`.
+    /// The bench: the structure inside its signal chain (continuous; inputs = patches (DAQ V)
+    /// then `shaker` (N); outputs `ldv`, `force`, `acc` as they reach the ADC).
     pub sys: StateSpace,
+    /// The structure alone (same channels, no signal chain).
+    pub beam: StateSpace,
     /// The structural modes.
     pub modes: RitzModes,
     /// Damping ratio of each mode.
@@ -144,8 +154,14 @@ impl TruthModel {
         let mut inputs: Vec<String> = patches.iter().map(|p| p.name.clone()).collect();
         inputs.push(SHAKER.into());
         let outputs = vec![LDV.into(), FORCE.into(), ACC.into()];
-        let sys = StateSpace::new(Domain::Continuous, a, bm, c, d, inputs, outputs)?;
-        Ok(Self { sys, modes, zeta })
+        let beam = StateSpace::new(Domain::Continuous, a, bm, c, d, inputs, outputs)?;
+        let sys = with_signal_chain(&beam, config)?;
+        Ok(Self {
+            sys,
+            beam,
+            modes,
+            zeta,
+        })
     }
 
     /// Natural frequencies of the kept modes (Hz).
@@ -177,7 +193,7 @@ mod tests {
         let ei = b.youngs_modulus_pa * b.width_m * b.thickness_m.powi(3) / 12.0;
         let m = b.density_kg_m3 * b.width_m * b.thickness_m;
         // the state-space poles, not only the Ritz eigenvalues
-        let modes = truth.sys.modes().unwrap();
+        let modes = truth.beam.modes().unwrap();
         assert_eq!(modes.len(), config.modes.count);
         for (n, bl) in BETA_L.iter().enumerate() {
             let f = bl * bl / (2.0 * std::f64::consts::PI) * (ei / (m * b.length_m.powi(4))).sqrt();
@@ -248,7 +264,7 @@ mod tests {
         // Appendix A plant |G(j w)| at its first two resonances, piezo1 and piezo2 to the LDV
         let truth = TruthModel::new(&RigConfig::default()).unwrap();
         let f = truth.natural_frequencies_hz();
-        let g = truth.sys.freqresp(&[f[0], f[1]]).unwrap();
+        let g = truth.beam.freqresp(&[f[0], f[1]]).unwrap();
         for (k, want) in [(0, [0.48, 0.35]), (1, [0.96, 0.30])] {
             for j in 0..2 {
                 let ratio = g[k][(0, j)].norm() / want[j];
@@ -266,7 +282,7 @@ mod tests {
     fn sensor_outputs_are_consistent() {
         let truth = TruthModel::new(&RigConfig::default()).unwrap();
         let freq = [3.0, 50.0, 400.0];
-        let g = truth.sys.freqresp(&freq).unwrap();
+        let g = truth.beam.freqresp(&freq).unwrap();
         let cfg = RigConfig::default();
         let s = &cfg.shaker;
         let disp_at_shaker = |gk: &Mat<num_complex::Complex64>, f: f64, j: usize| {
@@ -282,9 +298,9 @@ mod tests {
         }
         // the ZOH model has the poles exp(p ts)
         let ts = 1.0 / 2048.0;
-        let dsys = c2d(&truth.sys, ts, Method::Zoh).unwrap();
+        let dsys = c2d(&truth.beam, ts, Method::Zoh).unwrap();
         let zd = dsys.poles().unwrap();
-        for p in truth.sys.poles().unwrap() {
+        for p in truth.beam.poles().unwrap() {
             let z = (p * ts).exp();
             let nearest = zd
                 .iter()

@@ -30,6 +30,8 @@ pub fn appendix_a_loop() -> (ClosedLoop, RepetitiveDesign) {
         seed: 1,
         output_delay: 0,
         input_delay: 0,
+        output_range: f64::INFINITY,
+        slew_per_step: f64::INFINITY,
     };
     let sim = ClosedLoop::new(&c2d(&plant, TS, Method::Zoh).unwrap(), setup).unwrap();
     (sim, design)

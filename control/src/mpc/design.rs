@@ -9,7 +9,9 @@
 //!   `P_inf` the stabilising DARE solution of `(A_aug / gamma, B_aug / gamma, Qbar, Rbar)` (the
 //!   printed `1/beta^2` prefactor and `B^T P B` are not consistent); then the infinite-horizon
 //!   beta-scaled problem is exactly the gamma-LQR `dlqr(A_aug / gamma, B_aug / gamma, Qbar, Rbar)`;
-//! - `Qbar = q_weight C_aug^T C_aug`, `Rbar = r_weight I_m` (the paper's Section 4 "Q, R");
+//! - `Qbar = q_weight C_aug^T C_aug`, `Rbar = r_weight I_m` (the paper's Section 4 "Q, R"), plus
+//!   the optional mode-dependent output weights of [`crate::modal_weights`] (section 4's
+//!   "mode-dependent weighting matrices");
 //! - Laguerre parameterisation (16): `u_f^beta(k+p) = Lb(p) eta` with `Lb(p) = diag(L_i(p)^T)`
 //!   ([`LaguerreBasis::Scaled`], the paper as printed) or `u_f(k+p) = diag(L_i(p)^T) eta`, i.e.
 //!   `Lb(p) = beta^-p diag(L_i(p)^T)` ([`LaguerreBasis::Unscaled`]);
@@ -22,6 +24,7 @@
 
 use crate::internal_model::AugmentedSystem;
 use crate::laguerre::{Laguerre, LaguerreError};
+use crate::modal_weights::{mode_projectors, output_weight, ModalWeightError};
 use crate::riccati::{dlqr, eigenvalues_by_modulus, Lqr, RiccatiError};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
@@ -70,6 +73,11 @@ pub struct MpcSettings {
     pub basis: LaguerreBasis,
     /// Form of `R_L` (eq. 17).
     pub r_form: RlForm,
+    /// Extra output weight per oscillatory mode of the plant, by increasing frequency
+    /// ([`crate::modal_weights::output_weight`]): `Qbar = q_weight (C_aug^T C_aug + sum_i w_i
+    /// E_i^T E_i)`; empty (default) or zeros: the paper's `Qbar`.
+    #[serde(default)]
+    pub mode_weights: Vec<f64>,
 }
 
 impl Default for MpcSettings {
@@ -86,6 +94,7 @@ impl Default for MpcSettings {
             laguerre_terms: vec![5],
             basis: LaguerreBasis::Unscaled,
             r_form: RlForm::FiniteSum,
+            mode_weights: Vec::new(),
         }
     }
 }
@@ -118,6 +127,9 @@ pub enum MpcDesignError {
     /// The Hessian `Omega` is not positive definite.
     #[error("the MPC Hessian Omega is not positive definite")]
     HessianNotPositiveDefinite,
+    /// The mode-dependent weights cannot be formed.
+    #[error("{0}")]
+    ModeWeights(#[from] ModalWeightError),
 }
 
 /// The offline repetitive-MPC design.
@@ -207,7 +219,15 @@ impl MpcDesign {
         let n_eta: usize = terms.iter().sum();
         let (beta, gamma, n) = (settings.beta, settings.gamma, settings.horizon);
 
-        let qbar = sym(&(aug.c.transpose() * &aug.c * faer::Scale(settings.q_weight)));
+        let mut qbar = aug.c.transpose() * &aug.c;
+        if settings.mode_weights.iter().any(|w| *w != 0.0) {
+            let np = aug.n_plant;
+            let a_plant = Mat::from_fn(np, np, |i, j| aug.a[(i, j)]);
+            let c_plant = Mat::from_fn(aug.noutputs(), np, |i, j| aug.c[(i, j)]);
+            let modes = mode_projectors(&a_plant)?;
+            qbar += output_weight(&c_plant, &modes, &settings.mode_weights, na)?;
+        }
+        let qbar = sym(&(qbar * faer::Scale(settings.q_weight)));
         let rbar = Mat::from_fn(m, m, |i, j| if i == j { settings.r_weight } else { 0.0 });
         let gamma_lqr = dlqr(
             &(&aug.a * faer::Scale(1.0 / gamma)),

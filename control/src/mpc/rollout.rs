@@ -167,7 +167,8 @@ struct Overload {
 
 impl Overload {
     /// `F_o = min over the roots z of Gamma and the columns d of H of
-    /// sum_i u_i0 ||G_yu_i(z)|| / ||G_yd(z)||`.
+    /// sum_i u_i0 ||G_yu_i(z)|| / ||G_yd(z)||` (without an internal model, `Gamma = 1`, over
+    /// the frequencies of the plant's oscillatory poles instead).
     fn of(
         a: &Mat<f64>,
         b: &Mat<f64>,
@@ -202,8 +203,18 @@ impl Overload {
         let resolvent = Resolvent::new(&sys);
         let col_norm =
             |g: &Mat<Complex64>, j: usize| (0..p).map(|i| g[(i, j)].norm_sqr()).sum::<f64>().sqrt();
+        // without an internal model (Gamma = 1) the frequencies of the plant's oscillatory poles
+        let candidates: Vec<Complex64> = if gamma.roots.is_empty() {
+            a.eigenvalues()
+                .map_err(|_| RolloutError::UnstablePlant)?
+                .into_iter()
+                .filter(|z| z.im > 0.0)
+                .collect()
+        } else {
+            gamma.roots.clone()
+        };
         let mut best: Option<Overload> = None;
-        for z in gamma.roots.iter().filter(|z| z.im >= 0.0) {
+        for z in candidates.iter().filter(|z| z.im >= 0.0) {
             // the steady sinusoid at the root's frequency (on the unit circle)
             let zu = Complex64::from_polar(1.0, z.arg());
             let Some(g) = resolvent.eval(zu) else {
