@@ -7,12 +7,14 @@
 //! - [`evaluate`]: attenuation per mode, RMS ratios, saturation, observer error;
 //! - [`experiments`]: the paper's scenarios and baselines on the virtual rig -> runs;
 //! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font);
+//! - [`report`]: the figures of a runs directory and of a RESULTS.json (`avc report`);
 //! - [`paper`]: the whole study of the paper in one call (`avc paper`).
 
 pub mod evaluate;
 pub mod experiments;
 pub mod figures;
 pub mod paper;
+pub mod report;
 pub mod rig;
 pub mod runs;
 pub mod signals;

@@ -8,6 +8,23 @@ use avc_ident::import::{self, Format, ImportError, RecordOptions};
 use avc_ident::record::{write_record, RecordFileError, TimeRecord};
 use std::path::{Path, PathBuf};
 
+/// The reference run's controller name in a [`RunSet`].
+pub const OPEN_LOOP: &str = "open";
+
+/// The channel holding the observer output error `y - C x_hat` (as `avc simulate` records it).
+pub const OBSERVER_ERROR_CHANNEL: &str = "output_error";
+
+/// The channel of the disturbance estimate `d_hat` (as `avc simulate` records it).
+pub const DISTURBANCE_ESTIMATE_CHANNEL: &str = "d_estimate";
+
+/// Suffix of a command channel: `<actuator>_cmd` (as `avc simulate` records it).
+pub const COMMAND_SUFFIX: &str = "_cmd";
+
+/// The command channel of `actuator`: the controller's command before delay, noise and limit.
+pub fn command_channel(actuator: &str) -> String {
+    format!("{actuator}{COMMAND_SUFFIX}")
+}
+
 /// Which channel is what, and the settings needed to judge the runs.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -21,6 +21,7 @@
 //!
 //! The step loop does not allocate: every workspace and output buffer is sized before it starts.
 
+use crate::runs::{command_channel, DISTURBANCE_ESTIMATE_CHANNEL, OBSERVER_ERROR_CHANNEL};
 use avc_control::controller::{Controller, Telemetry};
 use avc_ident::lti::{Domain, StateSpace};
 use avc_ident::record::{RecordError, TimeRecord};
@@ -309,9 +310,12 @@ impl ClosedLoop {
         }
         let mut names: Vec<String> = setup.disturbances.clone();
         names.extend(setup.actuators.iter().cloned());
-        names.extend(setup.actuators.iter().map(|a| format!("{a}_cmd")));
+        names.extend(setup.actuators.iter().map(|a| command_channel(a)));
         names.extend(setup.measured.iter().cloned());
-        names.extend(["output_error".to_string(), "d_estimate".to_string()]);
+        names.extend([
+            OBSERVER_ERROR_CHANNEL.to_string(),
+            DISTURBANCE_ESTIMATE_CHANNEL.to_string(),
+        ]);
         for (i, name) in names.iter().enumerate() {
             if names[..i].contains(name) {
                 return Err(SimError::DuplicateChannel(name.clone()));
@@ -503,13 +507,17 @@ impl ClosedLoop {
             push(name.clone(), Role::Applied, data);
         }
         for (name, data) in s.actuators.iter().zip(rec_u) {
-            push(format!("{name}_cmd"), Role::Command, data);
+            push(command_channel(name), Role::Command, data);
         }
         for (name, data) in s.measured.iter().zip(rec_y) {
             push(name.clone(), Role::Output, data);
         }
-        push("output_error".into(), Role::OutputError, rec_err);
-        push("d_estimate".into(), Role::DisturbanceEstimate, rec_dhat);
+        push(OBSERVER_ERROR_CHANNEL.into(), Role::OutputError, rec_err);
+        push(
+            DISTURBANCE_ESTIMATE_CHANNEL.into(),
+            Role::DisturbanceEstimate,
+            rec_dhat,
+        );
         Ok(Run {
             ts: self.ts,
             time: (0..steps).map(|k| k as f64 * self.ts).collect(),

@@ -3,9 +3,9 @@
 
 use super::input::{FormatArg, MatArgs};
 use super::CmdResult;
+use avc_analysis::evaluate::read_results;
 use avc_analysis::evaluate::AnalyzeSettings;
-use avc_analysis::paper::results_figures::{read_results, write_results_figures};
-use avc_analysis::paper::scenario_figures::{default_window, write_report};
+use avc_analysis::report::{default_window, write_report, write_results_figures};
 use avc_analysis::runs::read_runs;
 use std::path::PathBuf;
 

@@ -1,35 +1,16 @@
-//! What every experiment shares, built once: the rig's truth model at the control rate, the
-//! simulator wiring, the unit of the design's commands, the scenario amplitudes and the tuned
-//! baselines.
-//!
-//! **Units.** The truth model's patch inputs are amplifier inputs (DAQ volts, the amplifier gain
-//! inside); the simulated plant takes the voltage *at the patches* instead (its patch columns of
-//! `B` and `D` divided by the gain), so the recorded actuator channels and the manifest's `u_max`
-//! are actuator volts with the paper's +-200 V limit. A design may be made on either unit: the
-//! rig's identified plant (from `datasets/rig/plant_frf.csv`) has DAQ-volt inputs, the paper's
-//! Appendix A plant actuator volts. [`command_scale`] tells them apart by comparing the design
-//! plant's gain with the truth's, and every controller's command is multiplied by that scale
-//! before the amplifier (a design in DAQ volts must then constrain its input to
-//! `limit / gain` = 2 V, checked in [`ExperimentContext::new`]).
+//! What every experiment shares: the [`Bench`] (truth model at the control rate, simulator
+//! wiring, units, amplitudes) and the baselines tuned on it ([`super::tuning`]), each tuned on
+//! first use and then kept.
 
-use super::scenario::{
-    paper_random_welch, Scenario, CHIRP_FRACTION, NOISE_SEED, PULSE_FRACTION, RANDOM_FRACTION,
-    SATURATION_OVERLOAD,
-};
+use super::bench::Bench;
+use super::error::ExperimentError;
+use super::scenario::ControllerKind;
 use super::tuning::{tune_lqg, tune_pid, LqgTuning, PidTuning};
-use super::ExperimentError;
 use crate::rig::config::RigConfig;
-use crate::rig::truth::{TruthModel, LDV, SHAKER};
-use crate::signals::SampleGrid;
-use crate::sim::{ClosedLoop, OpenLoop, Setup};
-use avc_control::controller::{Controller, Telemetry};
+use avc_control::controller::Controller;
 use avc_control::design::RepetitiveDesign;
-use avc_control::lqg::{Lqg, LqgSettings};
-use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions, SaturationHandling};
+use avc_control::mpc::controller::SaturationHandling;
 use avc_control::pid::{Pid, PidSettings};
-use avc_ident::discretize::{c2d, Method};
-use avc_ident::lti::StateSpace;
-use faer::Mat;
 use std::cell::OnceCell;
 
 /// How the baselines are obtained.
@@ -42,233 +23,42 @@ pub struct BaselineSettings {
     pub lqg_output_weight: Option<f64>,
 }
 
-/// The shared set-up of the experiments (see the module documentation).
+/// The bench with its baselines. It dereferences to its [`Bench`] (plant, wiring, amplitudes).
 pub struct ExperimentContext {
-    pub(crate) design: RepetitiveDesign,
-    /// Truth model ZOH-discretised at the design's period; patch inputs in actuator volts.
-    pub(crate) plant: StateSpace,
-    pub(crate) setup: Setup,
-    pub(crate) command_scale: f64,
-    pub(crate) modes_hz: Vec<f64>,
-    pub(crate) cancelling_force_n: f64,
-    pub(crate) saturation_force_n: f64,
+    bench: Bench,
     baselines: BaselineSettings,
     pid: OnceCell<PidTuning>,
     lqg: OnceCell<LqgTuning>,
 }
 
-/// Lines of the log grid on which [`command_scale`] compares gains.
-const SCALE_LINES: usize = 40;
-
-/// Actuator volts per unit of the design's command: 1 when the design plant's actuator gains
-/// (to the measured output) are those of the truth in actuator volts, the amplifier gain when
-/// they are the truth's in DAQ volts. Decided on the median of `log10(|G_design| / |G_truth|)`
-/// over 40 log-spaced lines from 5 Hz to 250 Hz and every actuator; it must lie within one
-/// decade of one of the two, or the design does not belong to this rig.
-pub fn command_scale(
-    design: &RepetitiveDesign,
-    truth: &StateSpace,
-    amplifier_gain: f64,
-) -> Result<f64, ExperimentError> {
-    let sys = &design.plant.sys;
-    let freqs: Vec<f64> = (0..SCALE_LINES)
-        .map(|k| 5.0 * 50f64.powf(k as f64 / (SCALE_LINES - 1) as f64))
-        .collect();
-    let gd = sys.freqresp(&freqs)?;
-    let gt = truth.freqresp(&freqs)?;
-    let yd = output_index(sys, LDV)?;
-    let yt = output_index(truth, LDV)?;
-    let mut logs = Vec::new();
-    for (j, name) in sys.inputs().iter().enumerate() {
-        let jt = truth
-            .inputs()
-            .iter()
-            .position(|n| n == name)
-            .ok_or_else(|| ExperimentError::UnknownChannel {
-                what: "design actuator",
-                name: name.clone(),
-            })?;
-        for (hd, ht) in gd.iter().zip(&gt) {
-            let r = hd[(yd, j)].norm() / ht[(yt, jt)].norm();
-            if r.is_finite() && r > 0.0 {
-                logs.push(r.log10());
-            }
-        }
-    }
-    logs.sort_by(f64::total_cmp);
-    let median = logs.get(logs.len() / 2).copied().unwrap_or(f64::NAN);
-    if median.abs() < 1.0 {
-        Ok(amplifier_gain)
-    } else if (median + amplifier_gain.log10()).abs() < 1.0 {
-        Ok(1.0)
-    } else {
-        Err(ExperimentError::Units {
-            ratio: 10f64.powf(median),
-            gain: amplifier_gain,
-        })
-    }
-}
-
-fn output_index(sys: &StateSpace, name: &str) -> Result<usize, ExperimentError> {
-    sys.outputs()
-        .iter()
-        .position(|n| n == name)
-        .ok_or_else(|| ExperimentError::UnknownChannel {
-            what: "output",
-            name: name.into(),
-        })
-}
-
-/// The shaker force (N) at which cancelling it at the LDV takes the whole limit at `f_hz`:
-/// `u_max sum_i |G_yu_i| / |G_yd|` (module documentation of [`super::scenario`]); the smallest
-/// over `freqs_hz`.
-pub fn cancelling_force(
-    plant: &StateSpace,
-    actuators: &[String],
-    u_max: f64,
-    freqs_hz: &[f64],
-) -> Result<f64, ExperimentError> {
-    let y = output_index(plant, LDV)?;
-    let col = |name: &str| {
-        plant
-            .inputs()
-            .iter()
-            .position(|n| n == name)
-            .ok_or_else(|| ExperimentError::UnknownChannel {
-                what: "input",
-                name: name.into(),
-            })
-    };
-    let d = col(SHAKER)?;
-    let act = actuators
-        .iter()
-        .map(|a| col(a))
-        .collect::<Result<Vec<_>, _>>()?;
-    let g = plant.freqresp(freqs_hz)?;
-    Ok(g.iter()
-        .map(|h| u_max * act.iter().map(|&j| h[(y, j)].norm()).sum::<f64>() / h[(y, d)].norm())
-        .fold(f64::INFINITY, f64::min))
-}
-
-/// A controller whose commands are multiplied by a fixed scale (design units -> actuator volts).
-pub(crate) struct Scaled {
-    pub(crate) inner: Box<dyn Controller>,
-    pub(crate) scale: f64,
-}
-
-impl Controller for Scaled {
-    fn noutputs(&self) -> usize {
-        self.inner.noutputs()
-    }
-    fn ninputs(&self) -> usize {
-        self.inner.ninputs()
-    }
-    fn ts(&self) -> f64 {
-        self.inner.ts()
-    }
-    fn reset(&mut self) {
-        self.inner.reset()
-    }
-    fn step(&mut self, y: &[f64], u: &mut [f64]) {
-        self.inner.step(y, u);
-        for v in u.iter_mut() {
-            *v *= self.scale;
-        }
-    }
-    fn telemetry(&self) -> Telemetry {
-        self.inner.telemetry()
+impl std::ops::Deref for ExperimentContext {
+    type Target = Bench;
+    fn deref(&self) -> &Bench {
+        &self.bench
     }
 }
 
 impl ExperimentContext {
-    /// Build the context: truth model of `rig` at the design's period (ZOH), the simulator
-    /// wiring (the design's actuators and outputs, the shaker as disturbance, the rig's LDV and
-    /// actuator noise with seed [`NOISE_SEED`], its delays rounded to whole samples, the
-    /// amplifier limit), the command scale, the amplitudes, and the baselines (tuned unless
-    /// `baselines` fixes them).
+    /// Build the [`Bench`] of `rig` and `design`; the baselines are tuned on first use unless
+    /// `baselines` fixes them.
     pub fn new(
         rig: &RigConfig,
         design: &RepetitiveDesign,
         baselines: &BaselineSettings,
     ) -> Result<Self, ExperimentError> {
-        let truth = TruthModel::new(rig)?;
-        let ts = design.config.ts;
-        let gain = rig.amplifier.gain;
-        let u_max = rig.amplifier.limit_v;
-        let command_scale = command_scale(design, &truth.sys, gain)?;
-        for (i, &limit) in design.constraints.umax.iter().enumerate() {
-            if design.constraints.horizon > 0 && limit * command_scale > u_max * (1.0 + 1e-9) {
-                return Err(ExperimentError::ConstraintAboveLimit {
-                    actuator: design.plant.sys.inputs()[i].clone(),
-                    design_v: limit * command_scale,
-                    limit_v: u_max,
-                });
-            }
-        }
-        let patch_volts = actuator_volts(&truth.sys, gain)?;
-        let plant = c2d(&patch_volts, ts, Method::Zoh)?;
-        let noise = &rig.noise;
-        let on = if noise.enabled { 1.0 } else { 0.0 };
-        let setup = Setup {
-            actuators: design.plant.sys.inputs().to_vec(),
-            disturbances: vec![SHAKER.to_string()],
-            measured: design.plant.sys.outputs().to_vec(),
-            u_max,
-            sensor_noise_rms: on * noise.ldv_m_s,
-            input_noise_rms: on * noise.piezo_v * gain,
-            seed: NOISE_SEED,
-            output_delay: (rig.delay.output_s / ts).round() as usize,
-            input_delay: (rig.delay.input_s / ts).round() as usize,
-        };
-        // validate the wiring once
-        ClosedLoop::new(&plant, setup.clone())?;
-        let modes_hz: Vec<f64> = truth
-            .natural_frequencies_hz()
-            .into_iter()
-            .filter(|f| *f < 800.0)
-            .collect();
-        let first = modes_hz.first().copied().unwrap_or(16.0);
-        let cancelling_force_n = cancelling_force(&plant, &setup.actuators, u_max, &[first])?;
-        let (f0, f1) = Scenario::Saturation.band_hz(1.0 / ts);
-        let band: Vec<f64> = (0..=190)
-            .map(|k| f0 + (f1 - f0) * k as f64 / 190.0)
-            .collect();
-        let saturation_force_n =
-            SATURATION_OVERLOAD * cancelling_force(&plant, &setup.actuators, u_max, &band)?;
         Ok(ExperimentContext {
-            design: design.clone(),
-            plant,
-            setup,
-            command_scale,
-            modes_hz,
-            cancelling_force_n,
-            saturation_force_n,
+            bench: Bench::new(rig, design)?,
             baselines: baselines.clone(),
             pid: OnceCell::new(),
             lqg: OnceCell::new(),
         })
     }
 
-    /// The design the MPC runs.
-    pub fn design(&self) -> &RepetitiveDesign {
-        &self.design
+    /// The bench the baselines are tuned on.
+    pub fn bench(&self) -> &Bench {
+        &self.bench
     }
-    /// The simulated plant: the truth model at the control rate, actuator volts at the patches.
-    pub fn plant(&self) -> &StateSpace {
-        &self.plant
-    }
-    /// The simulator wiring (noise, delays, limit in actuator volts).
-    pub fn setup(&self) -> &Setup {
-        &self.setup
-    }
-    /// Actuator volts per unit of the design's command (1 or the amplifier gain).
-    pub fn command_scale(&self) -> f64 {
-        self.command_scale
-    }
-    /// The truth model's natural frequencies below 800 Hz (the manifest's `modes_hz`).
-    pub fn modes_hz(&self) -> &[f64] {
-        &self.modes_hz
-    }
+
     /// The PID baseline and how it was tuned (tuned on first use, then kept).
     pub fn pid(&self) -> Result<&PidTuning, ExperimentError> {
         if let Some(t) = self.pid.get() {
@@ -276,10 +66,11 @@ impl ExperimentContext {
         }
         let t = match &self.baselines.pid {
             Some(s) => PidTuning::fixed(s.clone()),
-            None => tune_pid(self)?,
+            None => tune_pid(&self.bench)?,
         };
         Ok(self.pid.get_or_init(|| t))
     }
+
     /// The LQG baseline and how it was tuned (tuned on first use, then kept).
     pub fn lqg(&self) -> Result<&LqgTuning, ExperimentError> {
         if let Some(t) = self.lqg.get() {
@@ -287,125 +78,22 @@ impl ExperimentContext {
         }
         let t = match self.baselines.lqg_output_weight {
             Some(q) => LqgTuning::fixed(q),
-            None => tune_lqg(self)?,
+            None => tune_lqg(&self.bench)?,
         };
         Ok(self.lqg.get_or_init(|| t))
     }
-    /// Sample rate of the experiments, Hz.
-    pub fn fs_hz(&self) -> f64 {
-        1.0 / self.design.config.ts
-    }
-
-    /// The shaker amplitude of a scenario, N (peak; RMS for `random`): a fraction of the
-    /// cancelling force at the first mode, or the overloaded saturation amplitude.
-    pub fn amplitude(&self, scenario: Scenario) -> f64 {
-        match scenario {
-            Scenario::Pulse => PULSE_FRACTION * self.cancelling_force_n,
-            Scenario::Chirp => CHIRP_FRACTION * self.cancelling_force_n,
-            Scenario::Random => RANDOM_FRACTION * self.cancelling_force_n,
-            Scenario::Saturation => self.saturation_force_n,
-        }
-    }
-
-    /// The scenario's shaker force over `duration_s` seconds (its paper length when `None`).
-    pub fn disturbance(
-        &self,
-        scenario: Scenario,
-        duration_s: Option<f64>,
-    ) -> Result<Vec<f64>, ExperimentError> {
-        let fs = self.fs_hz();
-        let grid = SampleGrid::new(fs, duration_s.unwrap_or(scenario.duration_s(fs)))?;
-        Ok(scenario.disturbance(&grid, self.amplitude(scenario))?)
-    }
 
     /// A fresh controller of the given kind, commanding actuator volts.
-    pub fn controller(
-        &self,
-        kind: super::ControllerKind,
-    ) -> Result<Box<dyn Controller>, ExperimentError> {
-        use super::ControllerKind as K;
-        let d = &self.design;
-        let inner: Box<dyn Controller> = match kind {
-            K::Open => Box::new(OpenLoop::new(
-                d.plant.sys.ninputs(),
-                d.plant.sys.noutputs(),
-                d.config.ts,
-            )),
-            K::Mpc | K::MpcDrc => {
-                let opts = RuntimeOptions {
-                    drc: kind == K::MpcDrc,
-                    ..RuntimeOptions::from_design(d)
-                };
-                Box::new(RepetitiveMpc::new(d, opts)?)
-            }
-            K::MpcPaper => {
-                let opts = RuntimeOptions {
-                    drc: false,
-                    saturation: SaturationHandling::Paper,
-                    ..RuntimeOptions::from_design(d)
-                };
-                Box::new(RepetitiveMpc::new(d, opts)?)
-            }
-            K::Pid => Box::new(Pid::new(self.pid()?.settings.clone())?),
-            K::Lqg => Box::new(self.lqg_controller(self.lqg()?.output_weight)?),
-        };
-        Ok(Box::new(Scaled {
-            inner,
-            scale: self.command_scale,
-        }))
+    pub fn controller(&self, kind: ControllerKind) -> Result<Box<dyn Controller>, ExperimentError> {
+        use ControllerKind as K;
+        let b = &self.bench;
+        match kind {
+            K::Open => Ok(b.open_loop()),
+            K::Mpc => b.mpc(false, None),
+            K::MpcDrc => b.mpc(true, None),
+            K::MpcPaper => b.mpc(false, Some(SaturationHandling::Paper)),
+            K::Pid => Ok(b.scaled(Box::new(Pid::new(self.pid()?.settings.clone())?))),
+            K::Lqg => Ok(b.scaled(Box::new(b.lqg_controller(self.lqg()?.output_weight)?))),
+        }
     }
-
-    /// The LQG on the design model with output weight `q` (`Qy = q I`, `R = I`): process noise
-    /// through the disturbance input `G = H` with the saturation force's variance, measurement
-    /// noise the design observer's `Rf` (so that the estimator is no faster than the MPC's:
-    /// the LDV's own noise would give an estimator that destabilises the unmodelled modes),
-    /// clipped at the limit in design units.
-    pub(crate) fn lqg_controller(&self, q: f64) -> Result<Lqg, ExperimentError> {
-        let d = &self.design;
-        let sys = &d.plant.sys;
-        let (m, p, r) = (sys.ninputs(), sys.noutputs(), d.plant.h.ncols());
-        let settings = LqgSettings {
-            output_weight: Mat::<f64>::identity(p, p) * faer::Scale(q),
-            input_weight: Mat::<f64>::identity(m, m),
-            process_noise: Mat::<f64>::identity(r, r)
-                * faer::Scale(self.saturation_force_n.powi(2)),
-            measurement_noise: Mat::<f64>::identity(p, p) * faer::Scale(d.config.observer.rf),
-            u_max: vec![self.setup.u_max / self.command_scale; m],
-            form: Default::default(),
-        };
-        Ok(Lqg::new(sys, &d.plant.h, &settings)?)
-    }
-
-    /// The closed loop on the truth model.
-    pub fn closed_loop(&self) -> Result<ClosedLoop, ExperimentError> {
-        Ok(ClosedLoop::new(&self.plant, self.setup.clone())?)
-    }
-
-    /// The Welch plan of the closed-loop FRF measurement (the paper's, at this rate).
-    pub fn welch(&self) -> avc_ident::spectral::WelchConfig {
-        paper_random_welch(self.fs_hz())
-    }
-}
-
-/// `sys` with every input except the shaker rescaled from amplifier input to actuator volts
-/// (columns of `B` and `D` divided by the amplifier gain).
-fn actuator_volts(sys: &StateSpace, gain: f64) -> Result<StateSpace, ExperimentError> {
-    let scale = |m: &Mat<f64>| {
-        Mat::from_fn(m.nrows(), m.ncols(), |i, j| {
-            if sys.inputs()[j] == SHAKER {
-                m[(i, j)]
-            } else {
-                m[(i, j)] / gain
-            }
-        })
-    };
-    Ok(StateSpace::new(
-        sys.domain(),
-        sys.a().clone(),
-        scale(sys.b()),
-        sys.c().clone(),
-        scale(sys.d()),
-        sys.inputs().to_vec(),
-        sys.outputs().to_vec(),
-    )?)
 }

@@ -13,17 +13,17 @@
 //!
 //! **LQG** ([`tune_lqg`], paper Figs 15–16: "LQG tuned so that both spend the same time in
 //! saturation"). `control::lqg` on the design model with `Qy = q I`, `R = I`, the design's
-//! observer noise model ([`ExperimentContext`]'s LQG), clipped at the limit. The output weight `q` is found by bisection on `log10 q` so that the LQG's time in
+//! observer noise model ([`Bench::lqg_controller`]), clipped at the limit. The output weight `q` is found by bisection on `log10 q` so that the LQG's time in
 //! saturation in the saturation scenario (on the truth model, as run) equals the repetitive
 //! MPC's (without DRC): the bracket `[10^0, 10^12]` is widened by 4 decades until it holds the
 //! target (a weight whose Riccati equation fails counts as saturating all the time), then halved [`LQG_BISECTIONS`] times (or until the times agree to one sample).
 //! Time in saturation is the largest over the actuators ([`crate::evaluate::saturation`]).
 
-use super::context::ExperimentContext;
-use super::{ControllerKind, ExperimentError, Scenario};
+use super::bench::Bench;
+use super::error::ExperimentError;
+use super::scenario::Scenario;
 use crate::evaluate::saturation;
 use crate::sim::{Role, Run};
-use avc_control::controller::Controller;
 use avc_control::pid::{AntiWindup, Pid, PidChannel, PidSettings};
 use avc_control::riccati::eigenvalues_by_modulus;
 use avc_ident::lti::StateSpace;
@@ -150,7 +150,7 @@ fn output_rms(run: &Run) -> f64 {
 }
 
 /// Tune the PID on the pulse test (the module documentation states the procedure).
-pub fn tune_pid(ctx: &ExperimentContext) -> Result<PidTuning, ExperimentError> {
+pub fn tune_pid(ctx: &Bench) -> Result<PidTuning, ExperimentError> {
     let sim = ctx.closed_loop()?;
     let w = ctx.disturbance(Scenario::Pulse, Some(PID_TEST_S))?;
     let setup = ctx.setup();
@@ -170,7 +170,7 @@ pub fn tune_pid(ctx: &ExperimentContext) -> Result<PidTuning, ExperimentError> {
         seen.inputs().to_vec(),
         seen.outputs().to_vec(),
     )?;
-    let mut open_loop = ctx.controller(ControllerKind::Open)?;
+    let mut open_loop = ctx.open_loop();
     let open = sim.run(open_loop.as_mut(), &[&w])?;
     let open_rms = output_rms(&open);
     let peak = open
@@ -207,11 +207,8 @@ pub fn tune_pid(ctx: &ExperimentContext) -> Result<PidTuning, ExperimentError> {
             return Ok(f64::INFINITY);
         }
         evaluations += 1;
-        let mut pid = super::context::Scaled {
-            inner: Box::new(Pid::new(s)?),
-            scale: ctx.command_scale,
-        };
-        let run = sim.run(&mut pid as &mut dyn Controller, &[&w])?;
+        let mut pid = ctx.scaled(Box::new(Pid::new(s)?));
+        let run = sim.run(pid.as_mut(), &[&w])?;
         let c = output_rms(&run) / open_rms;
         Ok(if c.is_finite() { c } else { f64::INFINITY })
     };
@@ -257,11 +254,11 @@ pub fn saturation_time(run: &Run, u_max: f64) -> Result<f64, ExperimentError> {
 }
 
 /// Tune the LQG weight by bisection on the MPC's time in saturation (module documentation).
-pub fn tune_lqg(ctx: &ExperimentContext) -> Result<LqgTuning, ExperimentError> {
+pub fn tune_lqg(ctx: &Bench) -> Result<LqgTuning, ExperimentError> {
     let sim = ctx.closed_loop()?;
     let w = ctx.disturbance(Scenario::Saturation, None)?;
     let u_max = ctx.setup.u_max;
-    let mut mpc = ctx.controller(ControllerKind::Mpc)?;
+    let mut mpc = ctx.mpc(false, None)?;
     let target = saturation_time(&sim.run(mpc.as_mut(), &[&w])?, u_max)?;
     let mut evaluations = 0usize;
     let mut time_at = |log_q: f64| -> Result<f64, ExperimentError> {
@@ -270,11 +267,8 @@ pub fn tune_lqg(ctx: &ExperimentContext) -> Result<LqgTuning, ExperimentError> {
         let Ok(lqg) = ctx.lqg_controller(10f64.powf(log_q)) else {
             return Ok(f64::INFINITY);
         };
-        let mut c = super::context::Scaled {
-            inner: Box::new(lqg),
-            scale: ctx.command_scale,
-        };
-        saturation_time(&sim.run(&mut c as &mut dyn Controller, &[&w])?, u_max)
+        let mut c = ctx.scaled(Box::new(lqg));
+        saturation_time(&sim.run(c.as_mut(), &[&w])?, u_max)
     };
     // scan: one run per decade; the first decade where the time crosses the target brackets it
     let grid: Vec<f64> = (0..=LQG_DECADES).map(|k| k as f64).collect();

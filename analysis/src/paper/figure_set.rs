@@ -4,17 +4,19 @@
 //! chirp, the overload around the first mode); each scenario's runs hold every controller, a
 //! figure picks the ones of the paper's figure.
 
+use super::error::PaperError;
 use super::model_figures::{
     measurement_coherence_figure, model_frf_figure, order_figure, pole_figure,
 };
-use super::scenario_figures::{
-    closed_loop_coherence_figure, closed_loop_frf_figure, controller_frf_figure, efforts_figure,
-    estimation_error_figure, observer_error_figure, response_figure,
-};
+use super::outcome::ScenarioOutcome;
 use super::stages::{Designed, IdentifiedModel};
-use super::{PaperError, ScenarioOutcome};
 use crate::experiments::Scenario;
 use crate::figures::{Figure, FigureError};
+use crate::report::{
+    closed_loop_coherence_figure, closed_loop_frf_figure, commands_figure, controller_frf_figure,
+    efforts_figure, estimation_error_figure, observer_error_figure, response_figure, PULSE_WINDOW,
+    SATURATION_WINDOW,
+};
 use std::path::{Path, PathBuf};
 
 /// Everything the figures are drawn from.
@@ -107,12 +109,8 @@ pub const FIGURES: [FigureSpec; 19] = [
     ),
 ];
 
-/// Window of the pulse figures: the first pulse edge (0.5 s) and the ringing after it, s.
-pub const PULSE_WINDOW: (f64, f64) = (0.3, 2.0);
 /// Upper end of the random scenario's band: the FRF figures stop there, Hz.
 pub const RANDOM_FMAX_HZ: f64 = 800.0;
-/// Window of the saturation figures: the overload around the first mode (16 Hz at 5.3 s), s.
-pub const SATURATION_WINDOW: (f64, f64) = (4.0, 7.0);
 
 fn outcome<'a>(study: &'a Study, s: Scenario) -> Result<&'a ScenarioOutcome, FigureError> {
     ScenarioOutcome::find(study.outcomes, s)
@@ -172,12 +170,9 @@ fn build(study: &Study, f: &FigureSpec) -> Result<Figure, FigureError> {
         "fig16_saturation_efforts" => {
             efforts_figure(t, &sat()?.set, &["lqg", "mpc", "mpc-paper"], sw)
         }
-        "fig16b_saturation_commands" => super::scenario_figures::commands_figure(
-            t,
-            &sat()?.set,
-            &["lqg", "mpc", "mpc-paper"],
-            sw,
-        ),
+        "fig16b_saturation_commands" => {
+            commands_figure(t, &sat()?.set, &["lqg", "mpc", "mpc-paper"], sw)
+        }
         other => Err(FigureError::BadParameter(format!(
             "unknown figure `{other}`"
         ))),

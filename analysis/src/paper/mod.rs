@@ -5,8 +5,7 @@
 //! - [`stages`]: measure, identify, design;
 //! - [`model_figures`]: Figs. 3–5, the singular values, the pole map;
 //! - [`figure_set`]: which figure shows what, under which file name;
-//! - [`scenario_figures`]: the figures of one scenario's runs (also `avc report`);
-//! - [`results_figures`]: the figures of a RESULTS.json of `avc analyze` (`avc report`);
+//! - the figures of one scenario's runs come from [`crate::report`] (also `avc report`);
 //! - [`summary`]: `summary.json` (deterministic) and `summary.md`, the paper's claims decided by
 //!   computed comparisons, and `timing.json` (wall clock, the only non-deterministic output).
 //!
@@ -15,56 +14,24 @@
 //! timing section of `summary.md`) is the same, byte for byte, on every run: fixed seeds, no
 //! timestamps, ordered collections only.
 
+mod error;
 pub mod figure_set;
 pub mod model_figures;
-pub mod results_figures;
-pub mod scenario_figures;
+mod outcome;
 pub mod stages;
 pub mod summary;
 
 use crate::evaluate::{
-    closed_loop_frfs, controller_frfs, evaluate_runs, welch_plan, AnalyzeSettings, EvalError,
-    Results,
+    closed_loop_frfs, controller_frfs, evaluate_runs, welch_plan, AnalyzeSettings,
 };
 use crate::experiments::{
-    run_scenario, BaselineSettings, ControllerKind, ExperimentContext, ExperimentError, Scenario,
+    run_scenario, BaselineSettings, ControllerKind, ExperimentContext, Scenario,
 };
-use crate::figures::FigureError;
-use crate::runs::RunSet;
-use avc_ident::fsio::WriteError;
-use avc_ident::spectral::FrfEstimate;
+pub use error::PaperError;
+pub use outcome::ScenarioOutcome;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 pub use summary::{LoopStepTime, StageTime, Timing};
-
-/// Why the study failed.
-#[derive(Debug, thiserror::Error)]
-pub enum PaperError {
-    #[error(transparent)]
-    Stage(#[from] stages::StageError),
-    #[error("experiments: {0}")]
-    Experiment(#[from] ExperimentError),
-    #[error("evaluation of `{scenario}`: {source}")]
-    Eval {
-        scenario: &'static str,
-        #[source]
-        source: EvalError,
-    },
-    #[error("figure `{stem}`: {source}")]
-    Figure {
-        stem: &'static str,
-        #[source]
-        source: FigureError,
-    },
-    #[error("{path}: cannot create the directory: {source}")]
-    Dir {
-        path: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
-    #[error(transparent)]
-    Write(#[from] WriteError),
-}
 
 /// What [`run_paper`] does besides computing the numbers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -87,24 +54,6 @@ pub type Progress<'a> = &'a mut dyn FnMut(&str, usize, usize);
 pub struct PaperRun {
     pub files: Vec<PathBuf>,
     pub timing: Timing,
-}
-
-/// One scenario's runs and what was computed from them.
-pub struct ScenarioOutcome {
-    pub scenario: Scenario,
-    pub set: RunSet,
-    pub results: Results,
-    /// Closed-loop FRF disturbance -> output per run ([`closed_loop_frfs`]).
-    pub closed: Vec<(String, FrfEstimate)>,
-    /// Controller FRF output -> actuators per run but `open` ([`controller_frfs`]).
-    pub controller: Vec<(String, FrfEstimate)>,
-}
-
-impl ScenarioOutcome {
-    /// The scenario's outcome in `all`.
-    pub fn find(all: &[ScenarioOutcome], scenario: Scenario) -> Option<&ScenarioOutcome> {
-        all.iter().find(|o| o.scenario == scenario)
-    }
 }
 
 struct Clock {

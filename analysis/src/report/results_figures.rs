@@ -13,46 +13,11 @@
 //! The first two need the open run as the reference (`versus_open`); the last needs a run other
 //! than `open`. Figures without data are left out.
 
-use super::scenario_figures::{controller_label, controller_style, save_figures, ReportError};
+use super::save::{save_figures, ReportError};
+use super::traces::{controller_label, controller_style};
 use crate::evaluate::{Results, RunResult};
 use crate::figures::{bar_figure, BarGroup, BarPanel, Figure, FigureError};
 use std::path::{Path, PathBuf};
-
-/// Why a RESULTS.json cannot be read or drawn.
-#[derive(Debug, thiserror::Error)]
-pub enum ResultsError {
-    #[error("{path}: cannot read: {source}")]
-    Read {
-        path: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
-    /// Not JSON, or JSON of another shape than `avc analyze` writes.
-    #[error(
-        "{path}: not a RESULTS.json of `avc analyze` (expected an object with `scenario`, \
-         `u_max`, `judged_band_hz` and `runs`, each with `controller`, `output_rms`, \
-         `actuators`, `versus_open`): {source}"
-    )]
-    Schema {
-        path: PathBuf,
-        #[source]
-        source: serde_json::Error,
-    },
-    #[error(transparent)]
-    Figure(#[from] ReportError),
-}
-
-/// Read a RESULTS.json written by `avc analyze`.
-pub fn read_results(path: &Path) -> Result<Results, ResultsError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ResultsError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    serde_json::from_str(&text).map_err(|source| ResultsError::Schema {
-        path: path.to_path_buf(),
-        source,
-    })
-}
 
 /// One group of bars per run: its legend label, its style and one value per category.
 struct Bars {
@@ -207,7 +172,7 @@ fn actuators_figure(r: &Results, title: &str) -> Option<Result<Figure, FigureErr
 
 /// Draw the figures of a [`Results`] into `out` as `<stem>.png/.svg` (see the module doc for
 /// the stems and when each is drawn). Returns the files written.
-pub fn write_results_figures(r: &Results, out: &Path) -> Result<Vec<PathBuf>, ResultsError> {
+pub fn write_results_figures(r: &Results, out: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let title = |s: &str| format!("{}: {s}", r.scenario);
     let figs = [
         (

@@ -1,0 +1,71 @@
+//! [`Summary`]: everything `summary.json` holds.
+
+use super::claims::{claims, Claim};
+use super::sections::{
+    baseline_summary, design_summary, ident_summary, scenario_summary, sig, BaselineSummary,
+    DesignSummary, IdentSummary, ScenarioSummary, TruthMode,
+};
+use crate::experiments::{ExperimentContext, ExperimentError};
+use crate::paper::figure_set::FIGURES;
+use crate::paper::outcome::ScenarioOutcome;
+use crate::paper::stages::{Designed, IdentifiedModel, Measured};
+use serde::Serialize;
+
+/// Everything `summary.json` holds (module documentation).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    pub format: &'static str,
+    pub truth_modes: Vec<TruthMode>,
+    pub identification: Vec<IdentSummary>,
+    pub design: DesignSummary,
+    pub baselines: BaselineSummary,
+    pub scenarios: Vec<ScenarioSummary>,
+    pub claims: Vec<Claim>,
+    /// The figure files (PNG and SVG of each stem).
+    pub figures: Vec<String>,
+}
+
+impl Summary {
+    /// Collect the summary of a finished study.
+    pub fn new(
+        measured: &Measured,
+        plant: &IdentifiedModel,
+        dist: &IdentifiedModel,
+        designed: &Designed,
+        ctx: &ExperimentContext,
+        outcomes: &[ScenarioOutcome],
+    ) -> Result<Self, ExperimentError> {
+        let truth: Vec<TruthMode> = measured
+            .truth
+            .natural_frequencies_hz()
+            .iter()
+            .zip(&measured.truth.zeta)
+            .map(|(f, z)| TruthMode {
+                freq_hz: sig(*f),
+                zeta: sig(*z),
+            })
+            .collect();
+        let scenarios: Vec<ScenarioSummary> = outcomes.iter().map(scenario_summary).collect();
+        let u_max = ctx.setup().u_max;
+        Ok(Summary {
+            format: "avc-paper-summary-1",
+            identification: vec![ident_summary(plant, &truth), ident_summary(dist, &truth)],
+            truth_modes: truth,
+            design: design_summary(designed),
+            baselines: baseline_summary(ctx)?,
+            claims: claims(&scenarios, u_max),
+            scenarios,
+            figures: FIGURES
+                .iter()
+                .flat_map(|f| [format!("{}.png", f.stem), format!("{}.svg", f.stem)])
+                .collect(),
+        })
+    }
+
+    /// The pretty JSON text (fixed field order, trailing newline).
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("the summary serialises");
+        s.push('\n');
+        s
+    }
+}

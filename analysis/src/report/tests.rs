@@ -1,0 +1,43 @@
+use super::traces::mark_coincident;
+use super::windows::sweep_of;
+use super::*;
+use crate::runs::Manifest;
+use avc_ident::record::TimeRecord;
+
+#[test]
+fn coincident_curves_are_named_in_the_legend() {
+    let a = [0.0, 1.0, -1.0];
+    let b = [0.0, 1.001, -1.0];
+    let c = [0.0, 0.5, -1.0];
+    let mut labels = vec!["MPC".to_string(), "MPC+DRC".into(), "PID".into()];
+    mark_coincident(&mut labels, &[&a, &b, &c], 0.005);
+    assert_eq!(labels, ["MPC", "MPC+DRC (= MPC here)", "PID"]);
+}
+
+#[test]
+fn simulated_scenarios_are_recognised_by_name_and_band() {
+    let rec = TimeRecord::new(2000.0, 0.0, vec!["shaker".into()], vec![vec![0.0; 100]]).unwrap();
+    let set = |scenario: &str, band: Option<[f64; 2]>| RunSet {
+        manifest: Manifest {
+            scenario: scenario.into(),
+            controllers: vec!["open".into()],
+            disturbance: "shaker".into(),
+            output: "shaker".into(),
+            actuators: vec![],
+            u_max: 200.0,
+            modes_hz: vec![16.0],
+            excitation_hz: band,
+            description: None,
+        },
+        runs: vec![("open".into(), rec.clone())],
+    };
+    assert_eq!(
+        default_window(&set("pulse", Some([0.0, 1000.0]))),
+        Some(PULSE_WINDOW)
+    );
+    let sat = set("saturation", Some([6.0, 25.0]));
+    assert_eq!(sweep_of(&sat).map(|c| (c.f0, c.f1)), Some((6.0, 25.0)));
+    // A user's runs that only share the name are not taken for the simulated scenario.
+    assert!(sweep_of(&set("saturation", Some([5.0, 30.0]))).is_none());
+    assert_eq!(default_window(&set("pulse", None)), None);
+}
