@@ -107,7 +107,7 @@ pub fn write_report(
                 set,
                 &controlled,
                 window,
-                |a| command_channel(a),
+                command_channel,
                 "Command",
             ),
         ));

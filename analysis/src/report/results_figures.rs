@@ -191,5 +191,5 @@ pub fn write_results_figures(r: &Results, out: &Path) -> Result<Vec<PathBuf>, Re
     let drawn = figs
         .into_iter()
         .filter_map(|(stem, fig)| fig.map(|f| (stem, f)));
-    Ok(save_figures(drawn, out)?)
+    save_figures(drawn, out)
 }

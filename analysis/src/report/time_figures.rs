@@ -160,14 +160,7 @@ pub fn commands_figure(
     controllers: &[&str],
     window: Option<(f64, f64)>,
 ) -> Result<Figure, FigureError> {
-    actuator_figure(
-        title,
-        set,
-        controllers,
-        window,
-        |a| command_channel(a),
-        "Command",
-    )
+    actuator_figure(title, set, controllers, window, command_channel, "Command")
 }
 
 /// The observer output error `y - C x_hat` of the observer-based runs (paper Fig. 8).
