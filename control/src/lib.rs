@@ -10,6 +10,8 @@
 //! - [`design`]: the complete design of `avc design` and its JSON;
 //! - [`design_file`]: reading a design JSON back (rebuilt from its stored models, checked);
 //! - [`lqg`], [`pid`]: the baseline controllers of issue 7;
+//! - [`linear`]: every controller's unconstrained law as a discrete state-space `K(z)` and its
+//!   frequency response (closed-loop prediction);
 //! - [`check`]: the shared [`check::MatrixError`] for malformed matrix arguments;
 //! - [`controller`]: the real-time [`controller::Controller`] trait.
 //!
@@ -21,6 +23,7 @@ pub mod design;
 pub mod design_file;
 pub mod internal_model;
 pub mod kalman;
+pub mod linear;
 pub mod laguerre;
 pub mod lqg;
 pub mod mpc;

@@ -3,6 +3,7 @@
 //! - [`lti`]: the [`lti::StateSpace`] model, poles and modes, frequency response;
 //! - [`discretize`]: ZOH (Van Loan) and Tustin discretisation, the matrix exponential;
 //! - [`modal`]: real modal (block-diagonal) form after Gawronski;
+//! - [`pole_residue`]: fast allocation-free evaluation of a model at many points;
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
 //! - [`subspace`]: frequency-domain subspace identification (McKelvey, Akçay & Ljung 1996);
 //! - [`record`]: the [`record::TimeRecord`] and its CSV file;
@@ -24,6 +25,7 @@ pub mod lti;
 pub mod mat;
 pub mod modal;
 pub mod model_io;
+pub mod pole_residue;
 pub mod record;
 pub mod spectral;
 pub mod subspace;
