@@ -6,6 +6,7 @@
 //! - [`runs`]: the runs directory (manifest + one time record per controller);
 //! - [`evaluate`]: attenuation per mode, RMS ratios, saturation, observer error;
 //! - [`experiments`]: the paper's scenarios and baselines on the virtual rig -> runs;
+//! - [`predict`]: the closed loop predicted from measured FRFs, and exactly on the truth model;
 //! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font);
 //! - [`paper`]: the whole study of the paper in one call (`avc paper`).
 
@@ -13,6 +14,7 @@ pub mod evaluate;
 pub mod experiments;
 pub mod figures;
 pub mod paper;
+pub mod predict;
 pub mod rig;
 pub mod runs;
 pub mod signals;
