@@ -27,6 +27,7 @@ enum Command {
     Rig(cmd::rig::Args),
     Analyze(cmd::analyze::Args),
     Paper(cmd::paper::Args),
+    Predict(cmd::predict::Args),
     Report(cmd::report::Args),
     Simulate(cmd::simulate::Args),
 }
@@ -43,6 +44,7 @@ fn main() -> ExitCode {
         Command::Rig(a) => cmd::rig::run(a),
         Command::Analyze(a) => cmd::analyze::run(a),
         Command::Paper(a) => cmd::paper::run(a),
+        Command::Predict(a) => cmd::predict::run(a),
         Command::Report(a) => cmd::report::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
     };

@@ -9,6 +9,7 @@ pub mod identify;
 pub mod input;
 pub mod inspect;
 pub mod paper;
+pub mod predict;
 pub mod report;
 pub mod rig;
 pub mod simulate;

@@ -359,6 +359,7 @@ pub fn predict(
             }),
         })
         .expect("at least one line");
+    let one = Complex64::new(1.0, 0.0);
     let (below, above) = match outside {
         Outside::Model(model) => {
             let (lo, hi) = extension_lines(freqs, ts);
@@ -367,13 +368,11 @@ pub fn predict(
                 model_loop(model, controller, &hi, &mut line)?,
             )
         }
-        Outside::NoLoop => (
-            vec![Complex64::new(1.0, 0.0)],
-            vec![Complex64::new(1.0, 0.0)],
-        ),
+        Outside::NoLoop => (vec![(0.0, one)], vec![(0.5 / ts, one)]),
     };
+    let measured_points = freqs.iter().copied().zip(det.iter().copied());
     let nyquist = Nyquist::count(
-        below.iter().chain(&det).chain(&above).copied(),
+        below.iter().copied().chain(measured_points).chain(above.iter().copied()),
         controller.unstable_poles(),
         matches!(outside, Outside::Model(_)),
     );
@@ -424,13 +423,13 @@ fn extension_lines(freqs: &[f64], ts: f64) -> (Vec<f64>, Vec<f64>) {
     (below, above)
 }
 
-/// `det(I - G K)` of a discrete model `G` at the lines `freqs`.
+/// `(f, det(I - G K))` of a discrete model `G` at the lines `freqs`.
 fn model_loop(
     model: &StateSpace,
     controller: &LinearController,
     freqs: &[f64],
     line: &mut LineLoop,
-) -> Result<Vec<Complex64>, PredictError> {
+) -> Result<Vec<(f64, Complex64)>, PredictError> {
     let (p, m) = (line.p, line.m);
     if model.noutputs() != p || model.ninputs() != m {
         return Err(PredictError::ControllerShape {
@@ -449,7 +448,7 @@ fn model_loop(
             if !(controller.response_into(theta, &mut line.k) && g.eval_into(z, &mut gz)) {
                 return Err(PredictError::SingularLoop { freq_hz: f });
             }
-            Ok(line.eval(&gz, None).0)
+            Ok((f, line.eval(&gz, None).0))
         })
         .collect()
 }

@@ -28,8 +28,10 @@ pub struct Nyquist {
     pub closed_loop_unstable_poles: i64,
     /// `|Delta_arg / pi - W|`.
     pub residual: f64,
-    /// The largest argument change between neighbouring points, degrees.
+    /// The largest argument change between neighbouring points, degrees, and the frequency
+    /// (Hz) of the later point.
     pub largest_step_deg: f64,
+    pub largest_step_hz: f64,
     /// Points of the contour (0..pi).
     pub points: usize,
     /// Whether a model filled the contour outside the measured lines (else no loop there).
@@ -39,21 +41,23 @@ pub struct Nyquist {
 }
 
 impl Nyquist {
-    /// Count over the points `f` (`det(I - L)` from `theta = 0` to `pi`, in order) with `p`
-    /// open-loop poles outside the unit circle.
-    pub fn count(f: impl Iterator<Item = Complex64>, p: usize, model_outside: bool) -> Self {
+    /// Count over the points `(f_hz, det(I - L))` from `theta = 0` to `pi`, in order, with
+    /// `p` open-loop poles outside the unit circle.
+    pub fn count(f: impl Iterator<Item = (f64, Complex64)>, p: usize, model_outside: bool) -> Self {
         let mut prev: Option<Complex64> = None;
         let mut total = 0.0;
-        let mut largest: f64 = 0.0;
+        let (mut largest, mut largest_hz) = (0.0f64, f64::NAN);
         let mut points = 0;
         let mut min_abs = f64::INFINITY;
-        for z in f {
+        for (hz, z) in f {
             points += 1;
             min_abs = min_abs.min(z.norm());
             if let Some(q) = prev {
                 let step = (z / q).arg();
                 total += step;
-                largest = largest.max(step.abs());
+                if step.abs() > largest {
+                    (largest, largest_hz) = (step.abs(), hz);
+                }
             }
             prev = Some(z);
         }
@@ -65,6 +69,7 @@ impl Nyquist {
             closed_loop_unstable_poles: p as i64 - w,
             residual: (w_real - w as f64).abs(),
             largest_step_deg: largest.to_degrees(),
+            largest_step_hz: largest_hz,
             points,
             model_outside,
             min_abs_det: min_abs,
@@ -93,7 +98,7 @@ mod tests {
     fn first_order(a: f64, g: f64, p: usize) -> Nyquist {
         let pts = (0..=2000).map(|k| {
             let z = Complex64::from_polar(1.0, PI * k as f64 / 2000.0);
-            Complex64::new(1.0, 0.0) - g / (z - a)
+            (k as f64, Complex64::new(1.0, 0.0) - g / (z - a))
         });
         Nyquist::count(pts, p, false)
     }
