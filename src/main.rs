@@ -28,6 +28,7 @@ enum Command {
     Analyze(cmd::analyze::Args),
     Paper(cmd::paper::Args),
     Predict(cmd::predict::Args),
+    Tune(cmd::tune::Args),
     Report(cmd::report::Args),
     Simulate(cmd::simulate::Args),
 }
@@ -45,6 +46,7 @@ fn main() -> ExitCode {
         Command::Analyze(a) => cmd::analyze::run(a),
         Command::Paper(a) => cmd::paper::run(a),
         Command::Predict(a) => cmd::predict::run(a),
+        Command::Tune(a) => cmd::tune::run(a),
         Command::Report(a) => cmd::report::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
     };

@@ -7,6 +7,7 @@
 //! - [`evaluate`]: attenuation per mode, RMS ratios, saturation, observer error;
 //! - [`experiments`]: the paper's scenarios and baselines on the virtual rig -> runs;
 //! - [`predict`]: the closed loop predicted from measured FRFs, and exactly on the truth model;
+//! - [`tune`]: the design searched from measured FRFs (`avc tune`);
 //! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font);
 //! - [`report`]: the figures of a runs directory and of a RESULTS.json (`avc report`);
 //! - [`paper`]: the whole study of the paper in one call (`avc paper`).
@@ -21,3 +22,4 @@ pub mod rig;
 pub mod runs;
 pub mod signals;
 pub mod sim;
+pub mod tune;

@@ -477,7 +477,11 @@ mod tests {
         assert_eq!(full.nrows(), t.nrows());
         let (a, b) = (radius(&t), radius(&full));
         assert!((a - b).abs() < 1e-9, "{a} vs {b}");
-        assert!((a - d.full_loop_radius).abs() < 1e-6, "{a} vs {}", d.full_loop_radius);
+        assert!(
+            (a - d.full_loop_radius).abs() < 1e-6,
+            "{a} vs {}",
+            d.full_loop_radius
+        );
     }
 
     /// The frequency response (core pole–residue form over the scalar Gamma) against the
@@ -494,7 +498,13 @@ mod tests {
             for i in 0..a.nrows() {
                 for j in 0..a.ncols() {
                     let e = (a[(i, j)] - b[(i, j)]).norm();
-                    assert!(e <= 1e-7 * b[(i, j)].norm(), "{}: {} vs {}", e, a[(i, j)], b[(i, j)]);
+                    assert!(
+                        e <= 1e-7 * b[(i, j)].norm(),
+                        "{}: {} vs {}",
+                        e,
+                        a[(i, j)],
+                        b[(i, j)]
+                    );
                 }
             }
         }

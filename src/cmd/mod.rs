@@ -13,6 +13,7 @@ pub mod predict;
 pub mod report;
 pub mod rig;
 pub mod simulate;
+pub mod tune;
 
 /// Every subcommand returns this; `main` prints the error on one line and exits 2.
 pub type CmdResult = Result<(), Box<dyn std::error::Error>>;

@@ -251,8 +251,8 @@ mod tests {
         });
         let b = Mat::from_fn(2, 1, |i, _| if i == 1 { w0 * w0 } else { 0.0 });
         let c = Mat::from_fn(1, 2, |_, j| if j == 0 { 1.0 } else { 0.0 });
-        let sys = StateSpace::with_default_names(Domain::Continuous, a, b, c, Mat::zeros(1, 1))
-            .unwrap();
+        let sys =
+            StateSpace::with_default_names(Domain::Continuous, a, b, c, Mat::zeros(1, 1)).unwrap();
         let dsys = c2d(&sys, ts, Method::Zoh).unwrap();
         let freqs = [1.0, 10.0, 33.0, 49.0, 50.0, 61.0, 100.0];
         let g = sys.freqresp(&freqs).unwrap();
@@ -260,7 +260,10 @@ mod tests {
         for ((f, g), gz) in freqs.iter().zip(&g).zip(&gz) {
             let approx = g[(0, 0)] * zero_order_hold(*f, ts);
             let e = (approx - gz[(0, 0)]).norm() / gz[(0, 0)].norm();
-            assert!(e < 3.0 * (f * ts).powi(2) + 1e-9, "{f} Hz: relative {e:.2e}");
+            assert!(
+                e < 3.0 * (f * ts).powi(2) + 1e-9,
+                "{f} Hz: relative {e:.2e}"
+            );
         }
         assert_eq!(zero_order_hold(0.0, ts), Complex64::new(1.0, 0.0));
     }

@@ -1,0 +1,64 @@
+//! `avc tune`: a repetitive-MPC design searched from measured FRFs only (a lab has no truth
+//! model), judged by the closed loop [`crate::predict`] predicts from those FRFs.
+//!
+//! 1. **Models** ([`models`]): the resonances of the measured plant FRF are picked
+//!    ([`models::resonances`]); the design plant is identified (McKelvey–Akçay–Ljung, continuous,
+//!    `D = 0`, through [`crate::paper::stages::identify`]) on two bands: the *target* band
+//!    (the paper's 0–250 Hz plant band: `2 n` states for its `n` resonances) and the whole
+//!    measured band (`2 n` states for all its resonances), so the design model can contain what
+//!    the signal chain does to the phase up to the last mode; the disturbance generator is the
+//!    12-state model of the disturbance FRF (paper section 3).
+//! 2. **Search** ([`search`]): coordinate descent, deterministic, over the settings that shape
+//!    the loop — the prescribed degree of stability `gamma`, the input weight (a factor on the
+//!    base `r_weight`), the observer's measurement weight `rf`, one output weight per design-plant
+//!    mode ([`avc_control::modal_weights`]) — from the base configuration, for each design model
+//!    and for each internal-model choice (`first-mode`, the paper's repetitive MPC, and `none`).
+//!    Each sweep tries every value of one setting with the others fixed (the candidates of a
+//!    sweep are evaluated in parallel) and keeps the best; it stops when a full pass changes
+//!    nothing.
+//! 3. **Objective**: a design is *feasible* when the predicted loop is stable (generalised
+//!    Nyquist), its return-difference margin `sigma_min(I - L)` is at least
+//!    [`TuneSettings::margin`], and no line of the judged band amplifies by more than
+//!    [`TuneSettings::amplification_db`]. Among feasible designs the largest smallest attenuation
+//!    of the target band's resonances wins (then the smaller FRF RMS ratio); among infeasible
+//!    ones the smallest violation.
+
+pub mod models;
+pub mod search;
+
+pub use models::{resonances, DesignModels};
+pub use search::{tune, Evaluation, Knobs, TuneProgress, TuneResult, TuneSettings, Tuned};
+
+use crate::paper::stages::StageError;
+use crate::predict::PredictError;
+use avc_control::design::DesignError;
+use avc_ident::frf::FrfError;
+
+/// Why a tuning cannot be done.
+#[derive(Debug, thiserror::Error)]
+pub enum TuneError {
+    /// A setting is out of range.
+    #[error("tune setting `{field}`: {problem}")]
+    BadSetting {
+        field: &'static str,
+        problem: String,
+    },
+    /// The plant FRF shows no resonance in a band the search needs.
+    #[error("the plant FRF has no resonance in {lo}..{hi} Hz (nothing to attenuate)")]
+    NoResonance { lo: f64, hi: f64 },
+    /// An FRF lacks what the design needs, or is malformed.
+    #[error("{0}")]
+    Frf(#[from] FrfError),
+    /// Identification of a design model failed.
+    #[error("{0}")]
+    Stage(#[from] StageError),
+    /// The base design cannot be made at all.
+    #[error("base design: {0}")]
+    Design(#[from] DesignError),
+    /// The measured loop cannot be formed (channels, grids).
+    #[error("{0}")]
+    Predict(#[from] PredictError),
+    /// No candidate gave a design whose loop could be predicted.
+    #[error("no feasible design: every candidate failed ({0})")]
+    NoDesign(String),
+}

@@ -1,0 +1,148 @@
+//! The design models `avc tune` searches over, identified from the measured FRFs alone.
+
+use super::TuneError;
+use crate::paper::stages::{disturbance_generator, identify, IdentSpec, StageError};
+use avc_ident::frf::Frf;
+use avc_ident::lti::StateSpace;
+
+/// Half-width of the window a resonance must dominate, relative to its frequency.
+const PEAK_WINDOW: f64 = 0.03;
+/// Half-width of the window whose median a resonance must exceed, relative.
+const MEDIAN_WINDOW: f64 = 0.15;
+/// How far (dB) a resonance must rise above that median.
+const PROMINENCE_DB: f64 = 10.0;
+/// The lowest line identification uses (Hz): the patches have no static path to the velocity.
+const FMIN_HZ: f64 = 1.0;
+
+/// The resonances of an FRF in `[lo, hi]` Hz (ascending): the lines where the sum of `|H|` over
+/// every channel pair is the largest within +-3 % and at least 10 dB above its median over
+/// +-15 %. The same rule serves every beam: no frequency of this rig is built in.
+pub fn resonances(frf: &Frf, lo: f64, hi: f64) -> Vec<f64> {
+    let f = frf.freqs_hz();
+    let mag: Vec<f64> = frf
+        .h()
+        .iter()
+        .map(|h| {
+            (0..h.nrows())
+                .flat_map(|i| (0..h.ncols()).map(move |j| (i, j)))
+                .map(|(i, j)| h[(i, j)].norm())
+                .sum()
+        })
+        .collect();
+    let range = |fc: f64, rel: f64| {
+        let a = f.partition_point(|&x| x < fc * (1.0 - rel));
+        let b = f.partition_point(|&x| x <= fc * (1.0 + rel));
+        a..b
+    };
+    let mut out = Vec::new();
+    for (k, &fk) in f.iter().enumerate() {
+        if fk < lo.max(FMIN_HZ) || fk > hi || !mag[k].is_finite() {
+            continue;
+        }
+        let peak = range(fk, PEAK_WINDOW);
+        if peak.clone().any(|j| mag[j] > mag[k]) {
+            continue;
+        }
+        let mut around: Vec<f64> = mag[range(fk, MEDIAN_WINDOW)].to_vec();
+        around.sort_by(f64::total_cmp);
+        let median = around[around.len() / 2];
+        if mag[k] >= median * 10f64.powf(PROMINENCE_DB / 20.0) {
+            out.push(fk);
+        }
+    }
+    out
+}
+
+/// One identified design plant.
+#[derive(Clone, Debug)]
+pub struct PlantModel {
+    /// `0-250 Hz, 6 states`-like label.
+    pub label: String,
+    /// Band of the fit, Hz.
+    pub band_hz: (f64, f64),
+    /// Continuous, real modal form, the FRF's channels.
+    pub model: StateSpace,
+    /// Relative FRF error of the fit (all channels).
+    pub fit: f64,
+}
+
+/// The models of a tuning: design-plant candidates and the disturbance generator.
+#[derive(Clone, Debug)]
+pub struct DesignModels {
+    pub plants: Vec<PlantModel>,
+    /// The disturbance generator (eq. 2) from the disturbance FRF.
+    pub generator: StateSpace,
+    /// The resonances of the target band (the modes the search maximises), Hz.
+    pub target_modes_hz: Vec<f64>,
+    /// Every resonance of the plant FRF, Hz.
+    pub plant_modes_hz: Vec<f64>,
+}
+
+impl DesignModels {
+    /// Identify the candidates (module documentation of [`super`]): the plant on the target band
+    /// `[0, target_hi]` and on the whole plant FRF, `2 n` states for the `n` resonances of each;
+    /// the generator with `2 n` states for the disturbance FRF's resonances.
+    pub fn identify(plant: &Frf, disturbance: &Frf, target_hi: f64) -> Result<Self, TuneError> {
+        let plant_hi = plant.freqs_hz().last().copied().unwrap_or(0.0);
+        let plant_modes_hz = resonances(plant, 0.0, plant_hi);
+        let target_modes_hz: Vec<f64> = plant_modes_hz
+            .iter()
+            .copied()
+            .filter(|f| *f <= target_hi)
+            .collect();
+        if target_modes_hz.is_empty() {
+            return Err(TuneError::NoResonance {
+                lo: 0.0,
+                hi: target_hi.min(plant_hi),
+            });
+        }
+        let mut plants = Vec::new();
+        for (hi, n) in [
+            (target_hi.min(plant_hi), target_modes_hz.len()),
+            (plant_hi, plant_modes_hz.len()),
+        ] {
+            if plants
+                .iter()
+                .any(|p: &PlantModel| p.model.nstates() == 2 * n)
+            {
+                continue;
+            }
+            let spec = IdentSpec {
+                which: "plant",
+                order: 2 * n,
+                fmin_hz: FMIN_HZ,
+                fmax_hz: hi,
+            };
+            let id = identify(plant, spec)?;
+            plants.push(PlantModel {
+                label: format!("{FMIN_HZ}-{hi} Hz, {} states", 2 * n),
+                band_hz: (FMIN_HZ, hi),
+                model: id.model,
+                fit: id.fit.overall,
+            });
+        }
+        let dist_hi = disturbance.freqs_hz().last().copied().unwrap_or(0.0);
+        let dist_modes = resonances(disturbance, 0.0, dist_hi).len().max(1);
+        let path = identify(
+            disturbance,
+            IdentSpec {
+                which: "disturbance",
+                order: 2 * dist_modes,
+                fmin_hz: FMIN_HZ,
+                fmax_hz: dist_hi,
+            },
+        )?;
+        let generator = disturbance_generator(&path.model).map_err(|source| {
+            TuneError::Stage(StageError::Model {
+                which: "disturbance generator",
+                source,
+            })
+        })?;
+        Ok(DesignModels {
+            plants,
+            generator,
+            target_modes_hz,
+            plant_modes_hz,
+        })
+    }
+}

@@ -1,0 +1,417 @@
+//! The coordinate-descent search of `avc tune` (module documentation of [`super`]).
+
+use super::models::DesignModels;
+use super::TuneError;
+use crate::predict::{predict_design, MeasuredLoop, PredictSettings};
+use avc_control::design::{DesignConfig, RepetitiveDesign};
+use avc_ident::frf::Frf;
+use serde::Serialize;
+
+/// `gamma` values tried (the prescribed degree of stability, eq. 18).
+const GAMMAS: [f64; 6] = [0.95, 0.98, 0.99, 0.995, 0.998, 0.999];
+/// Factors on the base configuration's `r_weight`.
+const R_SCALES: [f64; 7] = [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0];
+/// Observer measurement weights `rf` tried (the paper: 2e-4).
+const RFS: [f64; 9] = [2.0, 2e-1, 2e-2, 2e-3, 2e-4, 2e-5, 2e-6, 2e-7, 2e-8];
+/// Output weights tried per design-plant mode ([`avc_control::modal_weights`]).
+const MODE_WEIGHTS: [f64; 6] = [0.0, 1.0, 10.0, 100.0, 1000.0, 10000.0];
+/// Passes of the coordinate descent at most.
+const MAX_PASSES: usize = 4;
+/// The internal-model choices: the paper's repetitive MPC and the MPC without it.
+pub const INTERNAL_MODELS: [&str; 2] = ["first-mode", "none"];
+
+/// What a design must satisfy, and where it is judged.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TuneSettings {
+    /// Upper end of the target band (Hz): its resonances are the modes maximised (the paper's
+    /// 250 Hz plant band by default).
+    pub target_hz: f64,
+    /// The band over which amplification is bounded (Hz).
+    pub judged_hz: (f64, f64),
+    /// Largest predicted amplification `|T| / |G_d|` allowed on any line of the judged band (dB).
+    pub amplification_db: f64,
+    /// Smallest return-difference margin `sigma_min(I - L)` allowed over the lines.
+    pub margin: f64,
+}
+
+impl Default for TuneSettings {
+    /// Target 0-250 Hz; at most +4 dB predicted over 5-800 Hz (2 dB below the 6 dB a design must
+    /// keep on the bench, for what the prediction neglects: the aliases, the noise); margin 0.5
+    /// (no line closer than half way to the critical point).
+    fn default() -> Self {
+        TuneSettings {
+            target_hz: 250.0,
+            judged_hz: (5.0, 800.0),
+            amplification_db: 4.0,
+            margin: 0.5,
+        }
+    }
+}
+
+impl TuneSettings {
+    fn check(&self) -> Result<(), TuneError> {
+        let bad = |field, problem: String| Err(TuneError::BadSetting { field, problem });
+        if !(self.target_hz.is_finite() && self.target_hz > 0.0) {
+            return bad(
+                "target_hz",
+                format!("must be finite and > 0, found {}", self.target_hz),
+            );
+        }
+        let (a, b) = self.judged_hz;
+        if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b) {
+            return bad(
+                "judged_hz",
+                format!("must be an increasing pair, found {a}..{b}"),
+            );
+        }
+        if !self.amplification_db.is_finite() {
+            return bad("amplification_db", "must be finite".into());
+        }
+        if !(self.margin.is_finite() && (0.0..1.0).contains(&self.margin)) {
+            return bad(
+                "margin",
+                format!("must lie in [0, 1), found {}", self.margin),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// The settings the search moves.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Knobs {
+    /// Index into [`DesignModels::plants`].
+    pub plant: usize,
+    /// [`avc_control::internal_model::ModeSelection`] text.
+    pub internal_model: String,
+    pub gamma: f64,
+    /// Factor on the base `r_weight`.
+    pub r_scale: f64,
+    pub rf: f64,
+    /// Output weight per design-plant mode.
+    pub mode_weights: Vec<f64>,
+}
+
+impl Knobs {
+    /// The design configuration of these knobs on `base`.
+    pub fn config(&self, base: &DesignConfig) -> DesignConfig {
+        let mut c = base.clone();
+        c.internal_model = self.internal_model.clone();
+        c.mpc.gamma = self.gamma;
+        c.mpc.r_weight = base.mpc.r_weight * self.r_scale;
+        c.mpc.mode_weights = self.mode_weights.clone();
+        c.observer.rf = self.rf;
+        c
+    }
+}
+
+/// The predicted performance of one candidate.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Evaluation {
+    pub feasible: bool,
+    /// How far from feasible (0 when feasible): dB above the amplification bound, plus
+    /// `20 log10` of the margin shortfall, plus 100 when unstable.
+    pub violation: f64,
+    /// The smallest attenuation over the target modes (dB).
+    pub min_attenuation_db: f64,
+    /// Attenuation per target mode (dB).
+    pub attenuation_db: Vec<f64>,
+    /// The largest `|T| / |G_d|` over the judged band (dB) and its line.
+    pub worst_db: f64,
+    pub worst_hz: f64,
+    /// `sigma_min(I - L)` over the lines.
+    pub margin: f64,
+    pub stable: bool,
+    /// FRF RMS ratio closed / open over the judged band.
+    pub rms_ratio: f64,
+    /// Why the design could not be made, if it could not.
+    pub failure: Option<String>,
+}
+
+impl Evaluation {
+    fn failed(why: String) -> Self {
+        Evaluation {
+            feasible: false,
+            violation: f64::INFINITY,
+            min_attenuation_db: f64::NEG_INFINITY,
+            attenuation_db: Vec::new(),
+            worst_db: f64::INFINITY,
+            worst_hz: f64::NAN,
+            margin: 0.0,
+            stable: false,
+            rms_ratio: f64::INFINITY,
+            failure: Some(why),
+        }
+    }
+
+    /// Strictly better than `other` (module documentation of [`super`]).
+    pub fn better_than(&self, other: &Evaluation) -> bool {
+        match (self.feasible, other.feasible) {
+            (true, false) => true,
+            (false, true) => false,
+            (true, true) => {
+                let d = self.min_attenuation_db - other.min_attenuation_db;
+                d > 1e-6 || (d.abs() <= 1e-6 && self.rms_ratio < other.rms_ratio - 1e-9)
+            }
+            (false, false) => self.violation < other.violation - 1e-9,
+        }
+    }
+}
+
+/// A tuned design with its knobs and predicted performance.
+#[derive(Clone, Debug)]
+pub struct Tuned {
+    pub knobs: Knobs,
+    pub design: RepetitiveDesign,
+    pub evaluation: Evaluation,
+}
+
+/// The outcome of a tuning.
+#[derive(Clone, Debug)]
+pub struct TuneResult {
+    pub models: DesignModels,
+    /// The best design for each internal-model choice of [`INTERNAL_MODELS`] (`None`: no
+    /// candidate of that choice could be designed).
+    pub per_internal_model: Vec<(String, Option<Tuned>)>,
+    /// Index into `per_internal_model` of the best of all.
+    pub best: usize,
+    /// Candidates evaluated.
+    pub evaluations: usize,
+}
+
+impl TuneResult {
+    /// The best design of all.
+    pub fn best(&self) -> &Tuned {
+        self.per_internal_model[self.best]
+            .1
+            .as_ref()
+            .expect("the best choice has a design")
+    }
+}
+
+/// Progress of a tuning: `(done, total)` of the current pass's estimate.
+pub type TuneProgress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
+struct Problem<'a> {
+    models: &'a DesignModels,
+    base: &'a DesignConfig,
+    measured: MeasuredLoop,
+    predict: PredictSettings,
+    settings: &'a TuneSettings,
+}
+
+impl Problem<'_> {
+    fn design(&self, k: &Knobs) -> Result<RepetitiveDesign, String> {
+        RepetitiveDesign::new(
+            &self.models.plants[k.plant].model,
+            &self.models.generator,
+            &k.config(self.base),
+        )
+        .map_err(|e| e.to_string())
+    }
+
+    fn evaluate(&self, k: &Knobs) -> Evaluation {
+        let design = match self.design(k) {
+            Ok(d) => d,
+            Err(e) => return Evaluation::failed(e),
+        };
+        let p = match predict_design(&self.measured, &design, &self.predict) {
+            Ok(p) => p,
+            Err(e) => return Evaluation::failed(e.to_string()),
+        };
+        let Some(pair) = p.pairs.first() else {
+            return Evaluation::failed("no output/disturbance pair".into());
+        };
+        let attenuation_db: Vec<f64> = pair.modes.iter().map(|m| m.attenuation_db).collect();
+        let min_attenuation_db = attenuation_db.iter().copied().fold(f64::INFINITY, f64::min);
+        let s = self.settings;
+        let margin = p.margin.sigma_min;
+        let violation = (pair.worst.db - s.amplification_db).max(0.0)
+            + if margin < s.margin {
+                20.0 * (s.margin / margin.max(1e-12)).log10()
+            } else {
+                0.0
+            }
+            + if p.stable { 0.0 } else { 100.0 };
+        Evaluation {
+            feasible: violation == 0.0 && min_attenuation_db.is_finite(),
+            violation,
+            min_attenuation_db,
+            attenuation_db,
+            worst_db: pair.worst.db,
+            worst_hz: pair.worst.freq_hz,
+            margin,
+            stable: p.stable,
+            rms_ratio: pair.band_rms_ratio,
+            failure: None,
+        }
+    }
+
+    /// Evaluate `list` on every available core, results in list order.
+    fn evaluate_all(&self, list: &[Knobs]) -> Vec<Evaluation> {
+        let workers = std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+            .min(list.len().max(1));
+        let chunk = list.len().div_ceil(workers.max(1)).max(1);
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = list
+                .chunks(chunk)
+                .map(|part| {
+                    scope.spawn(move || part.iter().map(|k| self.evaluate(k)).collect::<Vec<_>>())
+                })
+                .collect();
+            handles
+                .into_iter()
+                .flat_map(|h| h.join().unwrap_or_default())
+                .collect::<Vec<Evaluation>>()
+        })
+    }
+}
+
+/// The values of setting `dim` around `k` (`dim` 0: gamma, 1: r_scale, 2: rf, 3..: mode weights).
+fn neighbours(k: &Knobs, dim: usize) -> Vec<Knobs> {
+    let with = |f: &dyn Fn(&mut Knobs)| {
+        let mut n = k.clone();
+        f(&mut n);
+        n
+    };
+    match dim {
+        0 => GAMMAS.iter().map(|&g| with(&|n| n.gamma = g)).collect(),
+        1 => R_SCALES.iter().map(|&r| with(&|n| n.r_scale = r)).collect(),
+        2 => RFS.iter().map(|&r| with(&|n| n.rf = r)).collect(),
+        d => MODE_WEIGHTS
+            .iter()
+            .map(|&w| with(&|n| n.mode_weights[d - 3] = w))
+            .collect(),
+    }
+}
+
+/// Search the design (module documentation of [`super`]) for the measured `plant` and
+/// `disturbance` FRFs from `base`; `progress` is called after every sweep.
+pub fn tune(
+    plant: &Frf,
+    disturbance: &Frf,
+    base: &DesignConfig,
+    settings: &TuneSettings,
+    progress: TuneProgress<'_>,
+) -> Result<TuneResult, TuneError> {
+    settings.check()?;
+    let models = DesignModels::identify(plant, disturbance, settings.target_hz)?;
+    // the measured loop depends only on the channels and the period, the same for every candidate
+    let probe = RepetitiveDesign::new(
+        &models.plants[0].model,
+        &models.generator,
+        &DesignConfig {
+            internal_model: "none".into(),
+            ..base.clone()
+        },
+    )?;
+    let measured = MeasuredLoop::for_design(plant, Some(disturbance), &probe)?;
+    let problem = Problem {
+        models: &models,
+        base,
+        measured,
+        predict: PredictSettings {
+            modes_hz: models.target_modes_hz.clone(),
+            band_hz: settings.judged_hz,
+            ..PredictSettings::default()
+        },
+        settings,
+    };
+    let starts: Vec<Knobs> = INTERNAL_MODELS
+        .iter()
+        .flat_map(|im| {
+            models.plants.iter().enumerate().map(|(i, p)| Knobs {
+                plant: i,
+                internal_model: im.to_string(),
+                gamma: base.mpc.gamma,
+                r_scale: 1.0,
+                rf: base.observer.rf,
+                mode_weights: vec![0.0; p.model.nstates() / 2],
+            })
+        })
+        .collect();
+    let total: usize = starts
+        .iter()
+        .map(|k| MAX_PASSES * (3 + k.mode_weights.len()))
+        .sum();
+    let mut sweeps = 0;
+    let mut evaluations = 0;
+    let mut results: Vec<(Knobs, Evaluation)> = Vec::new();
+    for start in starts {
+        let mut cur_eval = problem.evaluate(&start);
+        let mut cur = start;
+        evaluations += 1;
+        let dims = 3 + cur.mode_weights.len();
+        for _ in 0..MAX_PASSES {
+            let mut changed = false;
+            for dim in 0..dims {
+                let list: Vec<Knobs> = neighbours(&cur, dim)
+                    .into_iter()
+                    .filter(|k| *k != cur)
+                    .collect();
+                let evals = problem.evaluate_all(&list);
+                evaluations += list.len();
+                for (k, e) in list.into_iter().zip(evals) {
+                    if e.better_than(&cur_eval) {
+                        cur = k;
+                        cur_eval = e;
+                        changed = true;
+                    }
+                }
+                sweeps += 1;
+                progress(sweeps, total);
+            }
+            if !changed {
+                break;
+            }
+        }
+        results.push((cur, cur_eval));
+    }
+    let mut per_internal_model = Vec::new();
+    for im in INTERNAL_MODELS {
+        let mut best: Option<&(Knobs, Evaluation)> = None;
+        for r in results.iter().filter(|(k, _)| k.internal_model == im) {
+            if best.is_none_or(|b| r.1.better_than(&b.1)) {
+                best = Some(r);
+            }
+        }
+        let tuned = match best {
+            Some((k, e)) if e.failure.is_none() => problem.design(k).ok().map(|design| Tuned {
+                knobs: k.clone(),
+                design,
+                evaluation: e.clone(),
+            }),
+            _ => None,
+        };
+        per_internal_model.push((im.to_string(), tuned));
+    }
+    let mut best: Option<usize> = None;
+    for (i, (_, t)) in per_internal_model.iter().enumerate() {
+        if let Some(t) = t {
+            let beats = best.is_none_or(|b| {
+                let other = per_internal_model[b].1.as_ref().expect("checked");
+                t.evaluation.better_than(&other.evaluation)
+            });
+            if beats {
+                best = Some(i);
+            }
+        }
+    }
+    let best = best.ok_or_else(|| {
+        TuneError::NoDesign(
+            results
+                .iter()
+                .find_map(|(_, e)| e.failure.clone())
+                .unwrap_or_else(|| "no candidate".into()),
+        )
+    })?;
+    progress(total, total);
+    Ok(TuneResult {
+        models,
+        per_internal_model,
+        best,
+        evaluations,
+    })
+}

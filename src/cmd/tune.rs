@@ -1,0 +1,268 @@
+//! `avc tune`: measured FRFs -> a repetitive-MPC design searched for the largest attenuation of
+//! the target modes under a bounded amplification (analysis::tune).
+
+use super::input::FormatArg;
+use super::CmdResult;
+use avc_analysis::predict::figure::prediction_figure;
+use avc_analysis::predict::{predict_design, MeasuredLoop, PredictSettings};
+use avc_analysis::tune::{tune, Evaluation, Knobs, TuneResult, TuneSettings};
+use avc_control::design::DesignConfig;
+use avc_ident::fsio::{ensure_not_input, write_atomic};
+use avc_ident::import::read_frf;
+use avc_ident::model_io::model_to_json;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Search a repetitive-MPC design from measured FRFs only: identify the design plant (on the
+/// target band and on the whole measured band) and the disturbance generator, then search gamma,
+/// the input weight, the observer's measurement weight and one output weight per mode, with and
+/// without the repetitive internal model, for the largest smallest attenuation of the target
+/// band's resonances, subject to a stable predicted loop (generalised Nyquist), a return-
+/// difference margin and a bound on the predicted amplification over the judged band (the
+/// waterbed). Deterministic; the candidates of a sweep run on every core.
+///
+/// Writes the design JSON (`avc simulate` takes it) and beside it `<stem>.toml` (the settings),
+/// `<stem>.plant.json` and `<stem>.generator.json`, so that `avc design --plant <stem>.plant.json
+/// --disturbance <stem>.generator.json --config <stem>.toml` reproduces it. With `--report DIR`:
+/// `tune.json` (the best design with and without the internal model, their predicted metrics)
+/// and the predicted closed-loop figure of each.
+///
+/// Example: `avc tune --plant-frf plant.csv --disturbance-frf dist.csv --config
+/// datasets/rig/design.toml -o tuned.json --report tune/`
+#[derive(clap::Args)]
+pub struct Args {
+    /// Plant FRF: the output over every actuator (and the disturbance input), CSV or UFF.
+    #[arg(long)]
+    plant_frf: PathBuf,
+    /// Disturbance FRF: the output over the disturbance input, on the plant FRF's lines.
+    #[arg(long)]
+    disturbance_frf: PathBuf,
+    #[command(flatten)]
+    format: FormatArg,
+    /// Base design settings (TOML, as `avc design --config`): units, constraints, horizon,
+    /// Laguerre network, r_weight the search scales.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Upper end of the target band, Hz: its resonances are the modes maximised.
+    #[arg(long, default_value_t = TuneSettings::default().target_hz)]
+    target_hz: f64,
+    /// Largest predicted amplification allowed over the judged band, dB.
+    #[arg(long, default_value_t = TuneSettings::default().amplification_db)]
+    max_amplification_db: f64,
+    /// Smallest return-difference margin sigma_min(I - L) allowed.
+    #[arg(long, default_value_t = TuneSettings::default().margin)]
+    margin: f64,
+    /// Judged band (amplification bound, RMS ratio), `lo:hi` Hz.
+    #[arg(long, default_value = "5:800")]
+    judged: String,
+    /// Output design JSON.
+    #[arg(short, long)]
+    out: PathBuf,
+    /// Directory for tune.json and the prediction figures.
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+#[derive(Serialize)]
+struct ChoiceReport<'a> {
+    internal_model: &'a str,
+    plant_model: Option<&'a str>,
+    knobs: Option<&'a Knobs>,
+    settings: Option<&'a DesignConfig>,
+    predicted: Option<&'a Evaluation>,
+}
+
+#[derive(Serialize)]
+struct Report<'a> {
+    format: &'static str,
+    settings: &'a TuneSettings,
+    target_modes_hz: &'a [f64],
+    plant_modes_hz: &'a [f64],
+    plant_models: Vec<String>,
+    evaluations: usize,
+    best: &'a str,
+    choices: Vec<ChoiceReport<'a>>,
+}
+
+fn parse_band(s: &str) -> Result<(f64, f64), String> {
+    let bad = || format!("--judged `{s}`: expected lo:hi in Hz, e.g. 5:800");
+    let (a, b) = s.split_once(':').ok_or_else(bad)?;
+    let lo: f64 = a.trim().parse().map_err(|_| bad())?;
+    let hi: f64 = b.trim().parse().map_err(|_| bad())?;
+    Ok((lo, hi))
+}
+
+fn sibling(out: &Path, suffix: &str) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    out.with_file_name(format!("{stem}{suffix}"))
+}
+
+pub fn run(a: Args) -> CmdResult {
+    let settings = TuneSettings {
+        target_hz: a.target_hz,
+        judged_hz: parse_band(&a.judged)?,
+        amplification_db: a.max_amplification_db,
+        margin: a.margin,
+    };
+    let read = |p: &Path| read_frf(p, a.format.format).map_err(|e| format!("{}: {e}", p.display()));
+    let plant = read(&a.plant_frf)?;
+    let dist = read(&a.disturbance_frf)?;
+    let base = match &a.config {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            toml::from_str::<DesignConfig>(&text).map_err(|e| format!("{}: {e}", p.display()))?
+        }
+        None => DesignConfig::default(),
+    };
+    let toml_path = sibling(&a.out, ".toml");
+    let plant_path = sibling(&a.out, ".plant.json");
+    let gen_path = sibling(&a.out, ".generator.json");
+    let mut inputs: Vec<&Path> = vec![a.plant_frf.as_path(), a.disturbance_frf.as_path()];
+    inputs.extend(a.config.as_deref());
+    for out in [&a.out, &toml_path, &plant_path, &gen_path] {
+        ensure_not_input(out, &inputs)?;
+    }
+    let bar = ProgressBar::new(1).with_style(
+        ProgressStyle::with_template("{prefix:>10} [{bar:30}] {pos}/{len} sweeps {elapsed}")
+            .map_err(|e| e.to_string())?
+            .progress_chars("=> "),
+    );
+    bar.set_prefix("tune");
+    let progress = |done: usize, total: usize| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    };
+    let result = tune(&plant, &dist, &base, &settings, &progress)?;
+    bar.finish();
+    let best = result.best();
+    let d = &best.design;
+    write_atomic(&a.out, d.to_json().as_bytes())?;
+    let config_text = format!(
+        "# avc tune: reproduce with `avc design --plant {} --disturbance {} --config {}`\n{}",
+        plant_path.display(),
+        gen_path.display(),
+        toml_path.display(),
+        toml::to_string(&d.config)?
+    );
+    write_atomic(&toml_path, config_text.as_bytes())?;
+    write_atomic(
+        &plant_path,
+        model_to_json(&d.sources.plant, None).as_bytes(),
+    )?;
+    write_atomic(
+        &gen_path,
+        model_to_json(&d.sources.disturbance, None).as_bytes(),
+    )?;
+    print_result(&result);
+    if let Some(dir) = &a.report {
+        write_report(dir, &result, &settings, &plant, &dist)?;
+    }
+    println!(
+        "wrote {} ({}, internal model `{}`), {}, {}, {}",
+        a.out.display(),
+        result.models.plants[best.knobs.plant].label,
+        best.knobs.internal_model,
+        toml_path.display(),
+        plant_path.display(),
+        gen_path.display()
+    );
+    Ok(())
+}
+
+fn print_result(r: &TuneResult) {
+    println!(
+        "target modes (Hz): {}; {} candidates evaluated",
+        r.models
+            .target_modes_hz
+            .iter()
+            .map(|f| format!("{f:.2}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        r.evaluations
+    );
+    for (im, t) in &r.per_internal_model {
+        match t {
+            None => println!("  internal model `{im}`: no design"),
+            Some(t) => {
+                let e = &t.evaluation;
+                let k = &t.knobs;
+                println!(
+                    "  internal model `{im}`{}: {} | gamma {}, r x{}, rf {:e}, mode weights {:?} | \
+                     attenuation (dB) {} | worst {:+.1} dB at {:.1} Hz, margin {:.3}, FRF RMS {:.3} x open",
+                    if e.feasible { "" } else { " (INFEASIBLE)" },
+                    r.models.plants[k.plant].label,
+                    k.gamma,
+                    k.r_scale,
+                    k.rf,
+                    k.mode_weights,
+                    e.attenuation_db
+                        .iter()
+                        .map(|v| format!("{v:+.1}"))
+                        .collect::<Vec<_>>()
+                        .join(" / "),
+                    e.worst_db,
+                    e.worst_hz,
+                    e.margin,
+                    e.rms_ratio
+                );
+            }
+        }
+    }
+}
+
+fn write_report(
+    dir: &Path,
+    r: &TuneResult,
+    settings: &TuneSettings,
+    plant: &avc_ident::frf::Frf,
+    dist: &avc_ident::frf::Frf,
+) -> CmdResult {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let choices = r
+        .per_internal_model
+        .iter()
+        .map(|(im, t)| ChoiceReport {
+            internal_model: im,
+            plant_model: t
+                .as_ref()
+                .map(|t| r.models.plants[t.knobs.plant].label.as_str()),
+            knobs: t.as_ref().map(|t| &t.knobs),
+            settings: t.as_ref().map(|t| &t.design.config),
+            predicted: t.as_ref().map(|t| &t.evaluation),
+        })
+        .collect();
+    let report = Report {
+        format: "avc-tune-1",
+        settings,
+        target_modes_hz: &r.models.target_modes_hz,
+        plant_modes_hz: &r.models.plant_modes_hz,
+        plant_models: r.models.plants.iter().map(|p| p.label.clone()).collect(),
+        evaluations: r.evaluations,
+        best: &r.per_internal_model[r.best].0,
+        choices,
+    };
+    let mut json = serde_json::to_string_pretty(&report)?;
+    json.push('\n');
+    write_atomic(&dir.join("tune.json"), json.as_bytes())?;
+    for (im, t) in &r.per_internal_model {
+        let Some(t) = t else { continue };
+        let measured = MeasuredLoop::for_design(plant, Some(dist), &t.design)?;
+        let ps = PredictSettings {
+            modes_hz: r.models.target_modes_hz.clone(),
+            band_hz: settings.judged_hz,
+            ..PredictSettings::default()
+        };
+        let p = predict_design(&measured, &t.design, &ps)?;
+        prediction_figure(&p, measured.open(), None, &ps.modes_hz)?
+            .save(&dir.join(format!("prediction_{im}")))?;
+    }
+    println!(
+        "wrote {}/tune.json and the prediction figures",
+        dir.display()
+    );
+    Ok(())
+}
