@@ -62,11 +62,28 @@ fn one_line_error(o: &Output, needle: &str) {
 fn predicts_flags_the_fast_observer_and_names_bad_inputs() {
     let plant_frf = root().join("datasets/rig/plant_frf.csv");
     let dist_frf = root().join("datasets/rig/disturbance_frf.csv");
-    for (rf, rig_stable) in [("2.0", true), ("2e-4", false)] {
-        let d = dir(&format!("rf{rf}"));
+    // the bench without its signal chain (no anti-aliasing filter, ideal amplifier and
+    // decoder, no computation delay): the modes above 1 kHz fold into the band and the paper's
+    // fast observer destabilises the loop; the default rig has the chain and keeps it stable
+    let bare = dir("bare").join("bare.toml");
+    std::fs::write(
+        &bare,
+        "[anti_aliasing]\nenabled = false\n[amplifier]\nbandwidth_hz = inf\n\
+         [sensors]\nldv_lowpass_hz = inf\n[delay]\ncomputation_s = 0.0\n",
+    )
+    .unwrap();
+    for (rf, rig, rig_stable) in [
+        ("2.0", None, true),
+        ("2e-4", None, true),
+        ("2e-4", Some(&bare), false),
+    ] {
+        let d = dir(&format!(
+            "rf{rf}{}",
+            if rig.is_some() { "bare" } else { "" }
+        ));
         let design = design(&d, rf);
         let out = d.join("out");
-        let o = avc(&[
+        let mut args = vec![
             "predict",
             "--design",
             s(&design),
@@ -75,9 +92,10 @@ fn predicts_flags_the_fast_observer_and_names_bad_inputs() {
             "--disturbance-frf",
             s(&dist_frf),
             "--rig",
-            "-o",
-            s(&out),
-        ]);
+        ];
+        args.extend(rig.map(|p| s(p)));
+        args.extend(["-o", s(&out)]);
+        let o = avc(&args);
         let stdout = String::from_utf8_lossy(&o.stdout);
         assert!(
             o.status.success(),

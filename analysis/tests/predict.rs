@@ -129,13 +129,12 @@ fn predicted_attenuation_against_the_simulated_random_test() {
     );
 }
 
-/// What the method gives on a clean measurement: the exact continuous FRFs of a rig without
-/// the modes above 1.5 kHz (`[modes] count = 7`, nothing folds into the band; no leakage, no
-/// noise) on the measured lines. The prediction then equals the exact truth loop of that rig
-/// up to the hold's alias terms of the modes that remain (1036 and 1458 Hz: 1-6 % of the
-/// actuator paths at 20-50 Hz): modes 2 and 3 within 0.01 dB, mode 1 within 1 dB (+33.46
-/// against +32.78: its closed-loop peak sits on the broad 20-35 Hz hump), the worst
-/// amplification within 0.3 dB (+6.29 dB, the hump's flat top at 33-35 Hz).
+/// What the method gives on a clean measurement: the exact continuous FRFs (signal chain and
+/// delays included) of a rig without the modes above 1.5 kHz (`[modes] count = 7`, nothing
+/// folds into the band; no leakage, no noise) on the measured lines. The prediction then equals
+/// the exact truth loop of that rig up to the hold's alias terms of the modes that remain
+/// (1036 and 1458 Hz, attenuated by the anti-aliasing filter): every mode within 1 dB (mode 1's
+/// closed-loop peak sits on the broad hump next to it), the worst amplification within 0.3 dB.
 #[test]
 fn prediction_from_exact_alias_free_frfs_equals_the_truth_loop() {
     use avc_analysis::rig::truth::TruthModel;
@@ -149,7 +148,19 @@ fn prediction_from_exact_alias_free_frfs_equals_the_truth_loop() {
         .select(&["piezo1", "piezo2", "shaker"], &["ldv"])
         .unwrap();
     let lines = plant.freqs_hz().to_vec();
-    let h = sys.freqresp(&lines).unwrap();
+    // the bench's delays, as `rig::measure` applies them: exp(-j w tau) on every path
+    let tau = rig.delay.input_s + rig.delay.output_s + rig.delay.computation_s;
+    let h: Vec<_> = sys
+        .freqresp(&lines)
+        .unwrap()
+        .into_iter()
+        .zip(&lines)
+        .map(|(g, &f)| {
+            let lag =
+                num_complex::Complex64::from_polar(1.0, -2.0 * std::f64::consts::PI * f * tau);
+            faer::Mat::from_fn(g.nrows(), g.ncols(), |i, j| g[(i, j)] * lag)
+        })
+        .collect();
     let exact = Frf::new(
         lines,
         sys.outputs().to_vec(),
@@ -180,18 +191,25 @@ fn prediction_from_exact_alias_free_frfs_equals_the_truth_loop() {
     assert_eq!(predicted.stable, truth.stable);
 }
 
-/// The paper's observer weight `rf = 2e-4` (instead of the rig setting 2) destabilises the rig
-/// (its unmodelled 416/688 Hz modes and the modes above 1 kHz that fold into the band): the
-/// truth loop says so; the rig setting is stable.
+/// The paper's observer weight `rf = 2e-4` (instead of the old rig setting 2) destabilises a
+/// bench without its signal chain (no anti-aliasing filter: the modes above 1 kHz fold into the
+/// band): the truth loop says so. The default rig has the chain, and both are stable on it.
 #[test]
 fn the_truth_loop_flags_the_fast_observer() {
     let (plant, dist) = frfs();
-    for (rf, stable) in [(2.0, true), (2e-4, false)] {
+    let mut bare = RigConfig::default();
+    bare.anti_aliasing.enabled = false;
+    bare.amplifier.bandwidth_hz = f64::INFINITY;
+    bare.sensors.ldv_lowpass_hz = f64::INFINITY;
+    bare.delay.computation_s = 0.0;
+    for (rf, rig, stable) in [
+        (2.0, RigConfig::default(), true),
+        (2e-4, RigConfig::default(), true),
+        (2e-4, bare, false),
+    ] {
         let design = design_with(|c| c.observer.rf = rf);
         let measured = MeasuredLoop::for_design(&plant, Some(&dist), &design).unwrap();
-        let ctx =
-            ExperimentContext::new(&RigConfig::default(), &design, &BaselineSettings::default())
-                .unwrap();
+        let ctx = ExperimentContext::new(&rig, &design, &BaselineSettings::default()).unwrap();
         let s = settings(&ctx, &measured);
         let k = LinearController::repetitive_mpc(&design).unwrap();
         let truth = truth_loop(&ctx, &k, measured.freqs_hz(), &s).unwrap();

@@ -17,8 +17,8 @@ use std::path::{Path, PathBuf};
 /// Search a repetitive-MPC design from measured FRFs only: identify the design plant (on the
 /// target band and on the whole measured band) and the disturbance generator, then search gamma,
 /// the input weight, the observer's measurement weight and one output weight per mode, with and
-/// without the repetitive internal model, for the largest smallest attenuation of the target
-/// band's resonances, subject to a stable predicted loop (generalised Nyquist), a return-
+/// without the repetitive internal model, for the largest smallest attenuation of the lowest
+/// resonances (`--target-modes`), subject to a stable predicted loop (generalised Nyquist), a return-
 /// difference margin and a bound on the predicted amplification over the judged band (the
 /// waterbed). Deterministic; the candidates of a sweep run on every core.
 ///
@@ -44,9 +44,9 @@ pub struct Args {
     /// Laguerre network, r_weight the search scales.
     #[arg(long)]
     config: Option<PathBuf>,
-    /// Upper end of the target band, Hz: its resonances are the modes maximised.
-    #[arg(long, default_value_t = TuneSettings::default().target_hz)]
-    target_hz: f64,
+    /// How many of the plant FRF's lowest resonances are the modes maximised.
+    #[arg(long, default_value_t = TuneSettings::default().target_modes)]
+    target_modes: usize,
     /// Largest predicted amplification allowed over the judged band, dB.
     #[arg(long, default_value_t = TuneSettings::default().amplification_db)]
     max_amplification_db: f64,
@@ -103,7 +103,7 @@ fn sibling(out: &Path, suffix: &str) -> PathBuf {
 
 pub fn run(a: Args) -> CmdResult {
     let settings = TuneSettings {
-        target_hz: a.target_hz,
+        target_modes: a.target_modes,
         judged_hz: parse_band(&a.judged)?,
         amplification_db: a.max_amplification_db,
         margin: a.margin,

@@ -2,12 +2,14 @@
 //! model), judged by the closed loop [`crate::predict`] predicts from those FRFs.
 //!
 //! 1. **Models** ([`models`]): the resonances of the measured plant FRF are picked
-//!    ([`models::resonances`]); the design plant is identified (McKelvey–Akçay–Ljung, continuous,
-//!    `D = 0`, through [`crate::paper::stages::identify`]) on two bands: the *target* band
-//!    (the paper's 0–250 Hz plant band: `2 n` states for its `n` resonances) and the whole
+//!    ([`models::resonances`]); the *target* modes are the lowest [`TuneSettings::target_modes`]
+//!    of them (the paper's three, the modes of its 0–250 Hz plant band). The design plant is
+//!    identified (McKelvey–Akçay–Ljung, continuous, `D = 0`, through
+//!    [`crate::paper::stages::identify`]) on two bands: the target band (up to halfway to the
+//!    next resonance: `2 n` states for its `n` resonances, the paper's model) and the whole
 //!    measured band (`2 n` states for all its resonances), so the design model can contain what
-//!    the signal chain does to the phase up to the last mode; the disturbance generator is the
-//!    12-state model of the disturbance FRF (paper section 3).
+//!    the signal chain does to the phase up to the last mode; the disturbance generator is
+//!    identified from the disturbance FRF the same way (paper section 3: 12 states).
 //! 2. **Search** ([`search`]): coordinate descent, deterministic, over the settings that shape
 //!    the loop — the prescribed degree of stability `gamma`, the input weight (a factor on the
 //!    base `r_weight`), the observer's measurement weight `rf`, one output weight per design-plant
@@ -20,7 +22,7 @@
 //!    Nyquist), its return-difference margin `sigma_min(I - L)` is at least
 //!    [`TuneSettings::margin`], and no line of the judged band amplifies by more than
 //!    [`TuneSettings::amplification_db`]. Among feasible designs the largest smallest attenuation
-//!    of the target band's resonances wins (then the smaller FRF RMS ratio); among infeasible
+//!    of the target modes wins (then the smaller FRF RMS ratio); among infeasible
 //!    ones the smallest violation.
 
 pub mod models;
@@ -61,4 +63,19 @@ pub enum TuneError {
     /// No candidate gave a design whose loop could be predicted.
     #[error("no feasible design: every candidate failed ({0})")]
     NoDesign(String),
+    /// Designs were made, but none meets the bounds.
+    #[error(
+        "no feasible design: the best ({internal_model}) predicts {worst_db:+.1} dB at {worst_hz:.1} Hz, \
+         margin {margin:.3}, {stability} (bounds: +{max_db} dB, margin {min_margin}); relax \
+         --max-amplification-db or --margin"
+    )]
+    Infeasible {
+        internal_model: String,
+        worst_db: f64,
+        worst_hz: f64,
+        margin: f64,
+        stability: &'static str,
+        max_db: f64,
+        min_margin: f64,
+    },
 }

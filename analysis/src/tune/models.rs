@@ -72,35 +72,38 @@ pub struct DesignModels {
     pub plants: Vec<PlantModel>,
     /// The disturbance generator (eq. 2) from the disturbance FRF.
     pub generator: StateSpace,
-    /// The resonances of the target band (the modes the search maximises), Hz.
+    /// The target resonances (the modes the search maximises), Hz.
     pub target_modes_hz: Vec<f64>,
     /// Every resonance of the plant FRF, Hz.
     pub plant_modes_hz: Vec<f64>,
 }
 
 impl DesignModels {
-    /// Identify the candidates (module documentation of [`super`]): the plant on the target band
-    /// `[0, target_hi]` and on the whole plant FRF, `2 n` states for the `n` resonances of each;
-    /// the generator with `2 n` states for the disturbance FRF's resonances.
-    pub fn identify(plant: &Frf, disturbance: &Frf, target_hi: f64) -> Result<Self, TuneError> {
+    /// Identify the candidates (module documentation of [`super`]): the plant on the target
+    /// band (up to halfway between the last target resonance and the next, or the last line) and
+    /// on the whole plant FRF, `2 n` states for the `n` resonances of each; the generator with
+    /// `2 n` states for the disturbance FRF's resonances.
+    pub fn identify(
+        plant: &Frf,
+        disturbance: &Frf,
+        target_modes: usize,
+    ) -> Result<Self, TuneError> {
         let plant_hi = plant.freqs_hz().last().copied().unwrap_or(0.0);
         let plant_modes_hz = resonances(plant, 0.0, plant_hi);
-        let target_modes_hz: Vec<f64> = plant_modes_hz
-            .iter()
-            .copied()
-            .filter(|f| *f <= target_hi)
-            .collect();
-        if target_modes_hz.is_empty() {
+        if plant_modes_hz.is_empty() {
             return Err(TuneError::NoResonance {
-                lo: 0.0,
-                hi: target_hi.min(plant_hi),
+                lo: FMIN_HZ,
+                hi: plant_hi,
             });
         }
+        let n_target = target_modes.min(plant_modes_hz.len());
+        let target_modes_hz = plant_modes_hz[..n_target].to_vec();
+        let target_hi = match plant_modes_hz.get(n_target) {
+            Some(next) => 0.5 * (plant_modes_hz[n_target - 1] + next),
+            None => plant_hi,
+        };
         let mut plants = Vec::new();
-        for (hi, n) in [
-            (target_hi.min(plant_hi), target_modes_hz.len()),
-            (plant_hi, plant_modes_hz.len()),
-        ] {
+        for (hi, n) in [(target_hi, n_target), (plant_hi, plant_modes_hz.len())] {
             if plants
                 .iter()
                 .any(|p: &PlantModel| p.model.nstates() == 2 * n)
@@ -115,7 +118,7 @@ impl DesignModels {
             };
             let id = identify(plant, spec)?;
             plants.push(PlantModel {
-                label: format!("{FMIN_HZ}-{hi} Hz, {} states", 2 * n),
+                label: format!("{FMIN_HZ}-{hi:.0} Hz, {} states", 2 * n),
                 band_hz: (FMIN_HZ, hi),
                 model: id.model,
                 fit: id.fit.overall,

@@ -23,9 +23,9 @@ pub const INTERNAL_MODELS: [&str; 2] = ["first-mode", "none"];
 /// What a design must satisfy, and where it is judged.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TuneSettings {
-    /// Upper end of the target band (Hz): its resonances are the modes maximised (the paper's
-    /// 250 Hz plant band by default).
-    pub target_hz: f64,
+    /// How many of the plant FRF's lowest resonances are the modes maximised (the paper's three:
+    /// the modes of its 0-250 Hz plant band).
+    pub target_modes: usize,
     /// The band over which amplification is bounded (Hz).
     pub judged_hz: (f64, f64),
     /// Largest predicted amplification `|T| / |G_d|` allowed on any line of the judged band (dB).
@@ -35,14 +35,16 @@ pub struct TuneSettings {
 }
 
 impl Default for TuneSettings {
-    /// Target 0-250 Hz; at most +4 dB predicted over 5-800 Hz (2 dB below the 6 dB a design must
-    /// keep on the bench, for what the prediction neglects: the aliases, the noise); margin 0.5
-    /// (no line closer than half way to the critical point).
+    /// The three lowest modes; at most +3 dB predicted over 5-800 Hz (3 dB below the 6 dB a design
+    /// must keep on the bench, for what the prediction neglects: the modes above the Nyquist
+    /// frequency that fold into the band through the anti-aliasing filter's skirt, which no FRF
+    /// below it measures, and the noise); margin 0.5 (no line closer than half way to the critical
+    /// point).
     fn default() -> Self {
         TuneSettings {
-            target_hz: 250.0,
+            target_modes: 3,
             judged_hz: (5.0, 800.0),
-            amplification_db: 4.0,
+            amplification_db: 3.0,
             margin: 0.5,
         }
     }
@@ -51,11 +53,8 @@ impl Default for TuneSettings {
 impl TuneSettings {
     fn check(&self) -> Result<(), TuneError> {
         let bad = |field, problem: String| Err(TuneError::BadSetting { field, problem });
-        if !(self.target_hz.is_finite() && self.target_hz > 0.0) {
-            return bad(
-                "target_hz",
-                format!("must be finite and > 0, found {}", self.target_hz),
-            );
+        if self.target_modes == 0 {
+            return bad("target_modes", "must be at least 1".into());
         }
         let (a, b) = self.judged_hz;
         if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b) {
@@ -297,7 +296,7 @@ pub fn tune(
     progress: TuneProgress<'_>,
 ) -> Result<TuneResult, TuneError> {
     settings.check()?;
-    let models = DesignModels::identify(plant, disturbance, settings.target_hz)?;
+    let models = DesignModels::identify(plant, disturbance, settings.target_modes)?;
     // the measured loop depends only on the channels and the period, the same for every candidate
     let probe = RepetitiveDesign::new(
         &models.plants[0].model,
@@ -408,10 +407,98 @@ pub fn tune(
         )
     })?;
     progress(total, total);
+    let (im, chosen) = &per_internal_model[best];
+    let e = &chosen
+        .as_ref()
+        .expect("the best choice has a design")
+        .evaluation;
+    if !e.feasible {
+        return Err(TuneError::Infeasible {
+            internal_model: im.clone(),
+            worst_db: e.worst_db,
+            worst_hz: e.worst_hz,
+            margin: e.margin,
+            stability: if e.stable { "stable" } else { "unstable" },
+            max_db: settings.amplification_db,
+            min_margin: settings.margin,
+        });
+    }
     Ok(TuneResult {
         models,
         per_internal_model,
         best,
         evaluations,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tune::TuneError;
+    use avc_ident::frf::read_frf;
+    use std::path::Path;
+
+    fn dataset(name: &str) -> Frf {
+        read_frf(
+            &Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../datasets/rig")
+                .join(name),
+        )
+        .unwrap()
+    }
+
+    fn rig_base() -> DesignConfig {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../datasets/rig/design.toml");
+        toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    }
+
+    /// The embedded rig FRFs (plant 0-250 Hz, disturbance 0-800 Hz): the search finds a design
+    /// that the prediction judges feasible and that attenuates each of the three modes, and
+    /// reports the best with and without the internal model.
+    #[test]
+    fn the_rig_design_attenuates_every_target_mode_within_the_bounds() {
+        let (plant, dist) = (dataset("plant_frf.csv"), dataset("disturbance_frf.csv"));
+        let settings = TuneSettings::default();
+        let r = tune(&plant, &dist, &rig_base(), &settings, &|_, _| {}).unwrap();
+        assert_eq!(r.models.target_modes_hz.len(), 3);
+        for (got, want) in r.models.target_modes_hz.iter().zip([16.07, 77.14, 209.6]) {
+            assert!((got / want - 1.0).abs() < 0.01, "{got} vs {want}");
+        }
+        assert_eq!(r.per_internal_model.len(), INTERNAL_MODELS.len());
+        let best = r.best();
+        let e = &best.evaluation;
+        assert!(e.feasible && e.stable, "{e:?}");
+        assert!(e.min_attenuation_db >= 6.0, "{e:?}");
+        assert!(e.worst_db <= settings.amplification_db && e.margin >= settings.margin);
+        // deterministic: the same search gives the same design
+        let again = tune(&plant, &dist, &rig_base(), &settings, &|_, _| {}).unwrap();
+        assert_eq!(again.best().knobs, best.knobs);
+    }
+
+    #[test]
+    fn bad_settings_and_missing_channels_are_named() {
+        let (plant, dist) = (dataset("plant_frf.csv"), dataset("disturbance_frf.csv"));
+        let bad = TuneSettings {
+            target_modes: 0,
+            ..TuneSettings::default()
+        };
+        assert!(matches!(
+            tune(&plant, &dist, &rig_base(), &bad, &|_, _| {}),
+            Err(TuneError::BadSetting {
+                field: "target_modes",
+                ..
+            })
+        ));
+        // the disturbance FRF as the plant FRF: no actuator columns
+        assert!(matches!(
+            tune(
+                &dist,
+                &dist,
+                &rig_base(),
+                &TuneSettings::default(),
+                &|_, _| {}
+            ),
+            Err(TuneError::Predict(_)) | Err(TuneError::Design(_))
+        ));
+    }
 }
