@@ -10,11 +10,11 @@ use serde::Serialize;
 /// `gamma` values tried (the prescribed degree of stability, eq. 18).
 const GAMMAS: [f64; 6] = [0.95, 0.98, 0.99, 0.995, 0.998, 0.999];
 /// Factors on the base configuration's `r_weight`.
-const R_SCALES: [f64; 7] = [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0];
+const R_SCALES: [f64; 9] = [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0];
 /// Observer measurement weights `rf` tried (the paper: 2e-4).
 const RFS: [f64; 9] = [2.0, 2e-1, 2e-2, 2e-3, 2e-4, 2e-5, 2e-6, 2e-7, 2e-8];
 /// Output weights tried per design-plant mode ([`avc_control::modal_weights`]).
-const MODE_WEIGHTS: [f64; 6] = [0.0, 1.0, 10.0, 100.0, 1000.0, 10000.0];
+const MODE_WEIGHTS: [f64; 8] = [0.0, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6];
 /// Passes of the coordinate descent at most.
 const MAX_PASSES: usize = 4;
 /// The internal-model choices: the paper's repetitive MPC and the MPC without it.
