@@ -216,3 +216,85 @@ fn bad_input_exits_2_with_a_named_problem() {
         "duplicated name `u`",
     );
 }
+
+/// `--estimator lpm`: the whole record (not periodic: the 3-sample delay leaves a transient at
+/// both ends) gives 0.5 e^{-j w 3 / fs} at every DFT line, with `.std` columns; `--std` adds the
+/// Welch standard deviation to an H1 file.
+#[test]
+fn lpm_estimates_the_delay_without_leakage_and_writes_std() {
+    let d = dir("lpm");
+    let input = d.join("rec.csv");
+    write_record(&record(4000), &input, &[]).unwrap();
+    let out = d.join("frf.csv");
+    let io = [
+        "frf",
+        "--input",
+        input.to_str().unwrap(),
+        "--excitation",
+        "shaker",
+        "--response",
+        "ldv",
+        "--fmin",
+        "2",
+        "--fmax",
+        "100",
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    let mut args = io.to_vec();
+    args.extend(["--estimator", "lpm"]);
+    let o = avc(&args);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // fs / N = 0.256 Hz; lines 8 (2.048 Hz) to 390 (99.84 Hz); one input: 9-line windows.
+    assert!(
+        stdout.contains("(383 lines)") && stdout.contains("9 lines per window"),
+        "{stdout}"
+    );
+    let frf = read_frf(&out).unwrap();
+    let std = frf.std().expect(".std columns");
+    for ((f, h), s) in frf.freqs_hz().iter().zip(frf.h()).zip(std) {
+        let expected =
+            num_complex::Complex64::from_polar(0.5, -2.0 * std::f64::consts::PI * f * 3.0 / 1024.0);
+        assert!(
+            (h[(0, 0)] - expected).norm() < 1e-3,
+            "{f} Hz: {}",
+            h[(0, 0)]
+        );
+        assert!(s[(0, 0)] < 1e-3, "{f} Hz: std {}", s[(0, 0)]);
+    }
+    let mut args = io.to_vec();
+    args.extend(["--nperseg", "512", "--std"]);
+    let o = avc(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let frf = read_frf(&out).unwrap();
+    assert!(frf.std().is_some() && frf.coherence().is_some());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn lpm_with_too_few_lines_exits_2() {
+    // 16 samples: DFT lines 1..=8, one input needs a 9-line window.
+    let ok = format!("time_s,u,y\n{}", good_rows(16));
+    fails(
+        "lpm_lines",
+        &ok,
+        &["--excitation", "u", "--response", "y", "--estimator", "lpm"],
+        "too few lines for the local polynomial",
+    );
+    fails(
+        "lpm_dof",
+        &ok,
+        &[
+            "--excitation",
+            "u",
+            "--response",
+            "y",
+            "--estimator",
+            "lpm",
+            "--lpm-half-width",
+            "2",
+        ],
+        "degrees of freedom",
+    );
+}

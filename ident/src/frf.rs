@@ -8,9 +8,12 @@
 //!
 //! File: `#` comment lines, a header `freq_hz,<y>/<u>.re,<y>/<u>.im,...` and one row per line.
 //! A pair is given either as `.re` and `.im`, or as `.mag` (linear) or `.mag_db` (20 log10) with
-//! `.phase_deg`; optionally `.coh`. Coherence is kept as written: values above 1 or NaN (lines
-//! with no excitation) are allowed and reported by [`Frf::coherence_warnings`]; the response
-//! itself must be finite. [`frf_to_csv`] writes the re/im form with shortest round-trip decimals.
+//! `.phase_deg`; optionally `.coh` and `.std`. Coherence is kept as written: values above 1 or
+//! NaN (lines with no excitation) are allowed and reported by [`Frf::coherence_warnings`]; the
+//! response itself must be finite. `.std` is the standard deviation of the complex estimate,
+//! `sqrt(E|H^ - E H^|^2)` in the response's units (from [`crate::lpm`] or
+//! [`crate::spectral::welch_std`]); it must be `>= 0` or `inf` (a line with no information).
+//! [`frf_to_csv`] writes the re/im form with shortest round-trip decimals.
 
 use crate::fsio::WriteError;
 use crate::table::{push_f64, Table, TableError};
@@ -47,6 +50,14 @@ pub enum FrfError {
         output: String,
         input: String,
         freq_hz: f64,
+    },
+    /// A standard deviation is NaN or negative.
+    #[error("std {output}/{input} at {freq_hz} Hz is {value} (must be >= 0 or inf)")]
+    BadStd {
+        output: String,
+        input: String,
+        freq_hz: f64,
+        value: f64,
     },
     /// A requested channel does not exist.
     #[error("unknown {kind} `{name}` (the FRF has: {available})")]
@@ -96,6 +107,7 @@ pub struct Frf {
     inputs: Vec<String>,
     h: Vec<Mat<Complex64>>,
     coherence: Option<Vec<Mat<f64>>>,
+    std: Option<Vec<Mat<f64>>>,
 }
 
 fn names_error(e: crate::lti::LtiError) -> FrfError {
@@ -199,7 +211,45 @@ impl Frf {
             inputs,
             h,
             coherence,
+            std: None,
         })
+    }
+
+    /// The same FRF with the standard deviation of every line and pair (`p x m` per line, each
+    /// `>= 0` or `+inf`; see the module documentation).
+    pub fn with_std(mut self, std: Vec<Mat<f64>>) -> Result<Frf, FrfError> {
+        let (p, m) = (self.noutputs(), self.ninputs());
+        if std.len() != self.nfreqs() {
+            return Err(FrfError::Dimension {
+                field: "std",
+                expected: format!("{} matrices", self.nfreqs()),
+                found: std.len().to_string(),
+            });
+        }
+        for (k, sk) in std.iter().enumerate() {
+            if sk.nrows() != p || sk.ncols() != m {
+                return Err(FrfError::Dimension {
+                    field: "std",
+                    expected: format!("{p} x {m} at line {k}"),
+                    found: format!("{} x {}", sk.nrows(), sk.ncols()),
+                });
+            }
+            for j in 0..m {
+                for i in 0..p {
+                    let v = sk[(i, j)];
+                    if v.is_nan() || v < 0.0 {
+                        return Err(FrfError::BadStd {
+                            output: self.outputs[i].clone(),
+                            input: self.inputs[j].clone(),
+                            freq_hz: self.freqs_hz[k],
+                            value: v,
+                        });
+                    }
+                }
+            }
+        }
+        self.std = Some(std);
+        Ok(self)
     }
 
     /// Frequencies in Hz.
@@ -221,6 +271,10 @@ impl Frf {
     /// Ordinary coherence per pair and line, as given.
     pub fn coherence(&self) -> Option<&[Mat<f64>]> {
         self.coherence.as_deref()
+    }
+    /// Standard deviation of the complex estimate per pair and line, when known.
+    pub fn std(&self) -> Option<&[Mat<f64>]> {
+        self.std.as_deref()
     }
     /// Number of frequency lines.
     pub fn nfreqs(&self) -> usize {
@@ -251,18 +305,20 @@ impl Frf {
             .iter()
             .map(|hk| Mat::from_fn(iy.len(), iu.len(), |i, j| hk[(iy[i], iu[j])]))
             .collect();
-        let coherence = self.coherence.as_ref().map(|c| {
+        let pick = |c: &Vec<Mat<f64>>| -> Vec<Mat<f64>> {
             c.iter()
                 .map(|ck| Mat::from_fn(iy.len(), iu.len(), |i, j| ck[(iy[i], iu[j])]))
                 .collect()
-        });
-        Frf::new(
+        };
+        let mut out = Frf::new(
             self.freqs_hz.clone(),
             iy.iter().map(|&i| self.outputs[i].clone()).collect(),
             iu.iter().map(|&j| self.inputs[j].clone()).collect(),
             h,
-            coherence,
-        )
+            self.coherence.as_ref().map(pick),
+        )?;
+        out.std = self.std.as_ref().map(pick);
+        Ok(out)
     }
 
     /// The lines with `fmin <= f <= fmax`; an empty band is an error.
@@ -283,6 +339,7 @@ impl Frf {
             inputs: self.inputs.clone(),
             h: self.h[lo..hi].to_vec(),
             coherence: self.coherence.as_ref().map(|c| c[lo..hi].to_vec()),
+            std: self.std.as_ref().map(|c| c[lo..hi].to_vec()),
         })
     }
 
@@ -372,6 +429,7 @@ struct PairColumns {
     mag_db: Option<usize>,
     phase_deg: Option<usize>,
     coh: Option<usize>,
+    std: Option<usize>,
 }
 
 /// Parse FRF CSV text; `path` is used in error messages only.
@@ -402,7 +460,7 @@ pub fn parse_frf(text: &str, path: &Path) -> Result<Frf, FrfFileError> {
         let bad = |msg: &str| format(hl, c + 1, field, msg.to_string());
         let (pair, kind) = field
             .rsplit_once('.')
-            .ok_or_else(|| bad("expected `<y>/<u>.<re|im|mag|mag_db|phase_deg|coh>`"))?;
+            .ok_or_else(|| bad("expected `<y>/<u>.<re|im|mag|mag_db|phase_deg|coh|std>`"))?;
         let (y, u) = pair
             .split_once('/')
             .ok_or_else(|| bad("expected `<output>/<input>` before the suffix"))?;
@@ -429,7 +487,12 @@ pub fn parse_frf(text: &str, path: &Path) -> Result<Frf, FrfFileError> {
             "mag_db" => &mut pc.mag_db,
             "phase_deg" => &mut pc.phase_deg,
             "coh" => &mut pc.coh,
-            _ => return Err(bad("unknown suffix (re, im, mag, mag_db, phase_deg, coh)")),
+            "std" => &mut pc.std,
+            _ => {
+                return Err(bad(
+                    "unknown suffix (re, im, mag, mag_db, phase_deg, coh, std)",
+                ))
+            }
         };
         if slot.replace(c).is_some() {
             return Err(bad("duplicated column"));
@@ -440,6 +503,8 @@ pub fn parse_frf(text: &str, path: &Path) -> Result<Frf, FrfFileError> {
     let mut h = vec![Mat::<Complex64>::zeros(p, m); nf];
     let with_coh = pairs.iter().filter(|(_, pc)| pc.coh.is_some()).count();
     let mut coherence = (with_coh > 0).then(|| vec![Mat::<f64>::zeros(p, m); nf]);
+    let with_std = pairs.iter().filter(|(_, pc)| pc.std.is_some()).count();
+    let mut std = (with_std > 0).then(|| vec![Mat::<f64>::zeros(p, m); nf]);
     for i in 0..p {
         for j in 0..m {
             let name = format!("{}/{}", outputs[i], inputs[j]);
@@ -487,11 +552,32 @@ pub fn parse_frf(text: &str, path: &Path) -> Result<Frf, FrfFileError> {
                     ck[(i, j)] = v;
                 }
             }
+            if let Some(sd) = &mut std {
+                let Some(c) = pc.std else {
+                    return Err(format(
+                        hl,
+                        1,
+                        &format!("{name}.std"),
+                        "std is given for some pairs but not this one".into(),
+                    ));
+                };
+                for (k, (sk, &v)) in sd.iter_mut().zip(&t.columns[c]).enumerate() {
+                    if v.is_nan() || v < 0.0 {
+                        return Err(format(
+                            t.row_lines[k],
+                            c + 1,
+                            &t.header[c],
+                            format!("std {v} must be >= 0 or inf"),
+                        ));
+                    }
+                    sk[(i, j)] = v;
+                }
+            }
         }
     }
     // Non-finite response values: name the line and column.
     for (c, field) in t.header.iter().enumerate() {
-        if field.ends_with(".coh") {
+        if field.ends_with(".coh") || field.ends_with(".std") {
             continue;
         }
         if let Some(k) = t.columns[c].iter().position(|v| !v.is_finite()) {
@@ -503,7 +589,12 @@ pub fn parse_frf(text: &str, path: &Path) -> Result<Frf, FrfFileError> {
             ));
         }
     }
-    Frf::new(t.columns[0].clone(), outputs, inputs, h, coherence).map_err(|source| match source {
+    let frf = Frf::new(t.columns[0].clone(), outputs, inputs, h, coherence);
+    let frf = match (frf, std) {
+        (Ok(f), Some(sd)) => f.with_std(sd),
+        (f, _) => f,
+    };
+    frf.map_err(|source| match source {
         FrfError::BadFrequency {
             index,
             value,
@@ -521,11 +612,12 @@ pub fn parse_frf(text: &str, path: &Path) -> Result<Frf, FrfFileError> {
     })
 }
 
-/// The FRF as CSV text in the re/im form (pairs ordered output-major), `.coh` when present.
+/// The FRF as CSV text in the re/im form (pairs ordered output-major), `.coh` and `.std` when
+/// present.
 /// `comments` become `# ` lines before the header.
 pub fn frf_to_csv(frf: &Frf, comments: &[&str]) -> String {
     let (p, m) = (frf.noutputs(), frf.ninputs());
-    let per_pair = if frf.coherence.is_some() { 3 } else { 2 };
+    let per_pair = 2 + usize::from(frf.coherence.is_some()) + usize::from(frf.std.is_some());
     let mut s = String::with_capacity(24 * (1 + per_pair * p * m) * (frf.nfreqs() + 2));
     for c in comments {
         for l in c.lines() {
@@ -541,6 +633,9 @@ pub fn frf_to_csv(frf: &Frf, comments: &[&str]) -> String {
             if frf.coherence.is_some() {
                 s.push_str(&format!(",{y}/{u}.coh"));
             }
+            if frf.std.is_some() {
+                s.push_str(&format!(",{y}/{u}.std"));
+            }
         }
     }
     s.push('\n');
@@ -553,7 +648,7 @@ pub fn frf_to_csv(frf: &Frf, comments: &[&str]) -> String {
                 push_f64(&mut s, v.re);
                 s.push(',');
                 push_f64(&mut s, v.im);
-                if let Some(c) = &frf.coherence {
+                for c in [&frf.coherence, &frf.std].into_iter().flatten() {
                     s.push(',');
                     push_f64(&mut s, c[k][(i, j)]);
                 }
@@ -617,6 +712,44 @@ mod tests {
             assert_eq!(a, b);
             assert_eq!(frf_to_csv(&b, &["units: m/s/V"]), text);
         }
+    }
+
+    #[test]
+    fn std_columns_round_trip_and_follow_select_and_band() {
+        let a = sample(true);
+        let sd = (0..a.nfreqs())
+            .map(|k| {
+                Mat::from_fn(2, 3, |i, j| {
+                    if k == 0 {
+                        f64::INFINITY
+                    } else {
+                        (i + j) as f64 * 0.01
+                    }
+                })
+            })
+            .collect();
+        let a = a.with_std(sd).unwrap();
+        let text = frf_to_csv(&a, &[]);
+        assert!(
+            text.starts_with("freq_hz,ldv/piezo1.re,ldv/piezo1.im,ldv/piezo1.coh,ldv/piezo1.std")
+        );
+        let b = parse_frf(&text, p()).unwrap();
+        assert_eq!(a, b);
+        let s = a
+            .select(&["shaker"], &["acc"])
+            .unwrap()
+            .band(0.1, 1.0)
+            .unwrap();
+        assert_eq!(s.std().unwrap()[0][(0, 0)], 0.03);
+        // Old files (no .std) read as before.
+        assert!(parse_frf(&frf_to_csv(&sample(false), &[]), p())
+            .unwrap()
+            .std()
+            .is_none());
+        let e = err("freq_hz,y/u.re,y/u.im,y/u.std\n1,1,1,-1\n");
+        assert!(e.starts_with("h.csv:2:4:") && e.contains(">= 0"), "{e}");
+        let e = err("freq_hz,y/u.re,y/u.im,y/u.std,y/v.re,y/v.im\n1,1,1,1,1,1\n");
+        assert!(e.contains("y/v.std"), "{e}");
     }
 
     #[test]

@@ -5,9 +5,13 @@
 //! - [`modal`]: real modal (block-diagonal) form after Gawronski;
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
 //! - [`subspace`]: frequency-domain subspace identification (McKelvey, Akçay & Ljung 1996);
+//! - [`refine`]: maximum-likelihood (weighted nonlinear least squares) refinement of a continuous
+//!   model on an FRF, with the uncertainty of every mode; [`zeros`]: transmission zeros of a channel;
 //! - [`record`]: the [`record::TimeRecord`] and its CSV file;
 //! - [`frf`]: the [`frf::Frf`] type and the FRF CSV file;
-//! - [`spectral`]: Welch cross-spectral matrices, H1/H2, coherence ([`window`]: the windows);
+//! - [`spectral`]: Welch cross-spectral matrices, H1/H2, coherence, their standard deviation
+//!   ([`window`]: the windows);
+//! - [`lpm`]: the Local Polynomial Method, a leakage-free FRF and its noise variance;
 //! - [`table`]: the numeric CSV layer both files share;
 //! - [`uff`]: Universal File Format dataset 58 (ASCII and binary 58b), read and write;
 //! - [`mat`]: MATLAB MAT v5 reader (numeric, char, struct and cell arrays);
@@ -20,13 +24,16 @@ pub mod frf;
 pub mod fsio;
 pub mod import;
 pub mod linalg;
+pub mod lpm;
 pub mod lti;
 pub mod mat;
 pub mod modal;
 pub mod model_io;
 pub mod record;
+pub mod refine;
 pub mod spectral;
 pub mod subspace;
 pub mod table;
 pub mod uff;
 pub mod window;
+pub mod zeros;

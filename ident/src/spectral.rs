@@ -22,6 +22,15 @@
 //!   `e^{+j 2 pi f t}`: a pure delay gives a negative phase slope.
 //! - **Ordinary coherence** per pair `|P_xy|^2 / (P_xx P_yy)`; **multiple coherence** per
 //!   output `Re(s^H P_xx^{-1} s) / P_yy` with `s[i] = P_{x_i y}` (Bendat & Piersol, ch. 7).
+//! - **Standard deviation of H1** ([`welch_std`]): the random error of a least-squares spectral
+//!   estimate (Bendat & Piersol, *Random Data*, 4th ed. 2010, ch. 9: for one input
+//!   `eps[|H|] = sqrt(1 - g^2) / (|g| sqrt(2 n_d))`, the same in radians for the phase), as the
+//!   complex standard deviation `sqrt(E|H^ - H|^2) = sqrt((1 - g^2_{y:x}) P_yy [P_xx^{-1}]_jj / n_d)`
+//!   (for one input `|H| sqrt((1 - g^2) / (g^2 n_d))`, i.e. `sqrt 2 eps |H|`), with the multiple
+//!   coherence `g^2_{y:x}` for several inputs. `n_d` is the number of *independent* averages:
+//!   overlapping segments are correlated, so `n_d = K / (1 + 2 sum_{l=1}^{K-1} (1 - l/K) rho_l^2)`
+//!   with `rho_l = sum_t w_t w_{t + l S} / sum_t w_t^2` (Welch 1967, eq. (11); Hann at 50 %
+//!   overlap: `rho_1 = 1/6`, so `n_d` is about `K / 1.06`) ([`Welch::independent_averages`]).
 
 use crate::frf::{Frf, FrfError};
 use crate::record::{RecordError, TimeRecord};
@@ -188,6 +197,27 @@ impl Welch {
     /// The window samples in use.
     pub fn window(&self) -> &[f64] {
         &self.window
+    }
+
+    /// The number of independent averages `n_d` of `K` overlapping segments (module documentation).
+    pub fn independent_averages(&self, k: usize) -> f64 {
+        let step = self.nperseg - self.noverlap;
+        let energy: f64 = self.window.iter().map(|w| w * w).sum();
+        let mut denom = 1.0;
+        for l in 1..k {
+            let shift = l * step;
+            if shift >= self.nperseg {
+                break;
+            }
+            let rho: f64 = self.window[..self.nperseg - shift]
+                .iter()
+                .zip(&self.window[shift..])
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                / energy;
+            denom += 2.0 * (1.0 - l as f64 / k as f64) * rho * rho;
+        }
+        k as f64 / denom
     }
 
     /// Number of averaged segments for a record of `len` samples.
@@ -471,6 +501,46 @@ impl CrossSpectra {
     }
 }
 
+/// The standard deviation of every H1 line and pair (module documentation, Bendat & Piersol ch. 9):
+/// `sqrt((1 - g^2_{y_o:x}) P_{y_o y_o} [P_xx^{-1}]_{ii} / n_d)`, `p x m` per line; `mc` is the
+/// multiple coherence `[output][line]` of [`CrossSpectra::multiple_coherence`] and `n_d` the
+/// independent averages. A line whose `P_xx` cannot be inverted gets `inf`.
+pub fn welch_std(
+    cs: &CrossSpectra,
+    x: &[usize],
+    y: &[usize],
+    mc: &[Vec<f64>],
+    n_d: f64,
+) -> Vec<Mat<f64>> {
+    let m = x.len();
+    let mut a = vec![Complex64::ZERO; m * m];
+    let mut inv = vec![Complex64::ZERO; m * m];
+    (0..cs.freqs_hz().len())
+        .map(|k| {
+            for (i, &xi) in x.iter().enumerate() {
+                for (j, &xj) in x.iter().enumerate() {
+                    a[i * m + j] = cs.get(xi, xj, k);
+                    inv[i * m + j] = if i == j {
+                        Complex64::ONE
+                    } else {
+                        Complex64::ZERO
+                    };
+                }
+            }
+            let ok = solve_in_place(&mut a, m, &mut inv, m);
+            Mat::from_fn(y.len(), m, |o, i| {
+                let residual = (1.0 - mc[o][k]).max(0.0) * cs.auto(y[o], k);
+                let v = residual * inv[i * m + i].re / n_d;
+                if ok && v.is_finite() {
+                    v.max(0.0).sqrt()
+                } else {
+                    f64::INFINITY
+                }
+            })
+        })
+        .collect()
+}
+
 /// Solve `a z = b` in place (`a` n x n, `b` n x r, both row-major; `z` overwrites `b`) by
 /// Gaussian elimination with partial pivoting. False when a pivot is zero or not finite.
 fn solve_in_place(a: &mut [Complex64], n: usize, b: &mut [Complex64], r: usize) -> bool {
@@ -547,6 +617,11 @@ pub struct FrfEstimate {
     pub noverlap: usize,
     /// Resolution in Hz.
     pub df_hz: f64,
+    /// Independent averages `n_d` of the overlapping segments ([`Welch::independent_averages`]).
+    pub independent_averages: f64,
+    /// The standard deviation of H1 per line ([`welch_std`]; for H2 too as an approximation: the
+    /// two agree where the coherence is high). Attach it with [`Frf::with_std`].
+    pub std: Vec<Mat<f64>>,
 }
 
 /// Estimate the FRF from `excitations` to `responses` of `rec` (names unique across both lists)
@@ -590,11 +665,15 @@ pub fn estimate_frf(
         h,
         Some(cs.coherence(&x, &y)),
     )?;
+    let independent_averages = welch.independent_averages(cs.averages());
+    let std = welch_std(&cs, &x, &y, &multiple_coherence, independent_averages);
     Ok(FrfEstimate {
+        std,
         frf,
         multiple_coherence,
         averages: cs.averages(),
         noverlap: welch.noverlap(),
         df_hz: welch.df_hz(),
+        independent_averages,
     })
 }

@@ -1,17 +1,23 @@
-//! `avc frf`: time records -> FRF (Welch H1/H2 with coherence).
+//! `avc frf`: time records -> FRF (Welch H1/H2 with coherence, or the Local Polynomial Method).
 
 use super::input::{FormatArg, MatArgs};
 use super::CmdResult;
 use avc_ident::frf::write_frf;
 use avc_ident::import::read_record;
+use avc_ident::lpm::{estimate_frf_lpm, LpmConfig, DEFAULT_DEGREE};
+use avc_ident::record::TimeRecord;
 use avc_ident::spectral::{estimate_frf, Detrend, Estimator, Overlap, WelchConfig};
 use avc_ident::window::{enbw_bins, Window};
 use std::path::PathBuf;
 
-/// Estimate FRFs and coherence from a time record (Welch averaging, scipy `csd` conventions).
+/// Estimate FRFs from a time record: Welch averaging (scipy `csd` conventions) with coherence, or
+/// the Local Polynomial Method on the whole record (no window, leakage removed, the standard
+/// deviation of every line).
 ///
-/// Example: `avc frf --input run.csv --excitation shaker --response ldv --nperseg 16384
-/// --overlap 0.6667 --window hann --estimator h1 --fmin 0 --fmax 800 -o frf.csv`
+/// Examples: `avc frf --input run.csv --excitation shaker --response ldv --nperseg 16384
+/// --overlap 0.6667 --window hann --estimator h1 --fmin 0 --fmax 800 -o frf.csv`;
+/// `avc frf --input rec.csv --excitation piezo1,piezo2,shaker --response ldv --estimator lpm
+/// --fmin 1 --fmax 250 -o frf_lpm.csv`
 #[derive(clap::Args)]
 pub struct Args {
     /// Time record: CSV (`time_s` or `k` + `# fs_hz=` first column, one column per channel),
@@ -45,9 +51,22 @@ pub struct Args {
     /// Per-segment detrend: none, constant (segment mean, scipy's default) or linear.
     #[arg(long, default_value = "constant")]
     detrend: Detrend,
-    /// h1 (output noise) or h2 (input noise; one excitation or as many responses as excitations).
+    /// h1 (output noise), h2 (input noise; one excitation or as many responses as excitations),
+    /// or lpm: the Local Polynomial Method (Pintelon et al. 2010) on the DFT of the whole record,
+    /// every DFT line in the band, with `.std` columns; the Welch settings do not apply.
     #[arg(long, default_value = "h1")]
-    estimator: Estimator,
+    estimator: EstimatorArg,
+    /// LPM: polynomial degree R of the FRF and of the transient over the local window.
+    #[arg(long, default_value_t = DEFAULT_DEGREE)]
+    lpm_degree: usize,
+    /// LPM: half-width n of the local window (2n + 1 lines). Default: the smallest leaving m + 1
+    /// degrees of freedom, n = (R + 2)(m + 1) / 2 rounded down (3 inputs: 8).
+    #[arg(long)]
+    lpm_half_width: Option<usize>,
+    /// Welch: also write the standard deviation of every line (`.std`, Bendat & Piersol, from the
+    /// multiple coherence and the independent averages). Always written by lpm.
+    #[arg(long)]
+    std: bool,
     /// Lowest frequency kept, Hz.
     #[arg(long)]
     fmin: Option<f64>,
@@ -63,9 +82,93 @@ fn strs(v: &[String]) -> Vec<&str> {
     v.iter().map(String::as_str).collect()
 }
 
+/// `--estimator`: a Welch estimator or the LPM.
+#[derive(Clone, Copy, Debug)]
+enum EstimatorArg {
+    Welch(Estimator),
+    Lpm,
+}
+
+impl std::str::FromStr for EstimatorArg {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "lpm" | "LPM" => Ok(Self::Lpm),
+            _ => s
+                .parse()
+                .map(Self::Welch)
+                .map_err(|_| format!("unknown estimator `{s}` (expected h1, h2 or lpm)")),
+        }
+    }
+}
+
 pub fn run(a: Args) -> CmdResult {
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.input])?;
     let rec = read_record(&a.input, a.format.format, &a.mat.options())?;
+    match a.estimator {
+        EstimatorArg::Welch(estimator) => welch(&a, &rec, estimator),
+        EstimatorArg::Lpm => lpm(&a, &rec),
+    }
+}
+
+fn lpm(a: &Args, rec: &TimeRecord) -> CmdResult {
+    let config = LpmConfig {
+        degree: a.lpm_degree,
+        half_width: a.lpm_half_width,
+    };
+    let est = estimate_frf_lpm(
+        rec,
+        &strs(&a.excitation),
+        &strs(&a.response),
+        &config,
+        a.fmin,
+        a.fmax,
+    )
+    .map_err(|e| format!("{}: {e}", a.input.display()))?;
+    let f = est.frf.freqs_hz();
+    let settings = format!(
+        "avc frf: LPM from {}, fs_hz={}, samples={}, degree={}, half_width={}, dof={}",
+        a.input.display(),
+        rec.fs_hz(),
+        rec.len(),
+        est.degree,
+        est.half_width,
+        est.dof
+    );
+    write_frf(
+        &est.frf,
+        &a.out,
+        &[
+            &settings,
+            "Local Polynomial Method (Pintelon et al. 2010) on the DFT of the whole record, no window; .std = standard deviation of the complex estimate",
+        ],
+    )?;
+    println!(
+        "wrote {}: {} x {} FRF (LPM, degree {}, {} lines per window, {} dof), df = {} Hz, {} to {} Hz ({} lines)",
+        a.out.display(),
+        est.frf.noutputs(),
+        est.frf.ninputs(),
+        est.degree,
+        2 * est.half_width + 1,
+        est.dof,
+        est.df_hz,
+        f[0],
+        f[f.len() - 1],
+        f.len(),
+    );
+    for (y, noise) in est.frf.outputs().iter().zip(&est.relative_noise) {
+        let mut v: Vec<f64> = noise.clone();
+        v.sort_by(f64::total_cmp);
+        println!(
+            "  noise/response {y}: median {:.3e}, max {:.3e}",
+            v[v.len() / 2],
+            v[v.len() - 1]
+        );
+    }
+    Ok(())
+}
+
+fn welch(a: &Args, rec: &TimeRecord, estimator: Estimator) -> CmdResult {
     let overlap = match a.noverlap {
         Some(n) => Overlap::Samples(n),
         None => Overlap::Fraction(a.overlap.unwrap_or(0.5)),
@@ -77,19 +180,24 @@ pub fn run(a: Args) -> CmdResult {
         detrend: a.detrend,
     };
     let est = estimate_frf(
-        &rec,
+        rec,
         &strs(&a.excitation),
         &strs(&a.response),
         &config,
-        a.estimator,
+        estimator,
         a.fmin,
         a.fmax,
     )
     .map_err(|e| format!("{}: {e}", a.input.display()))?;
+    let frf = if a.std {
+        est.frf.clone().with_std(est.std.clone())?
+    } else {
+        est.frf.clone()
+    };
     let f = est.frf.freqs_hz();
     let settings = format!(
         "avc frf: {:?} from {}, fs_hz={}, nperseg={}, noverlap={}, window={}, detrend={:?}, averages={}",
-        a.estimator,
+        estimator,
         a.input.display(),
         rec.fs_hz(),
         a.nperseg,
@@ -98,20 +206,21 @@ pub fn run(a: Args) -> CmdResult {
         a.detrend,
         est.averages
     );
-    write_frf(
-        &est.frf,
-        &a.out,
-        &[
-            &settings,
-            "one-sided Welch density spectra (scipy csd conventions); .coh = ordinary coherence",
-        ],
-    )?;
+    let about = if a.std {
+        format!(
+            "one-sided Welch density spectra (scipy csd conventions); .coh = ordinary coherence; .std = standard deviation of H1 (Bendat & Piersol), {:.2} independent averages",
+            est.independent_averages
+        )
+    } else {
+        "one-sided Welch density spectra (scipy csd conventions); .coh = ordinary coherence".into()
+    };
+    write_frf(&frf, &a.out, &[&settings, &about])?;
     println!(
         "wrote {}: {} x {} FRF ({:?}), {} averages, noverlap {} ({:.2} %), df = {} Hz, {} to {} Hz ({} lines), ENBW {:.3} bins",
         a.out.display(),
         est.frf.noutputs(),
         est.frf.ninputs(),
-        a.estimator,
+        estimator,
         est.averages,
         est.noverlap,
         100.0 * est.noverlap as f64 / a.nperseg as f64,
