@@ -198,6 +198,22 @@ impl StateSpace {
         })
     }
 
+    /// The model with `A + shift I`: every pole and every zero moves by `shift` (continuous:
+    /// `H(s) -> H(s - shift)`). `shift > 0` undoes an exponential window `e^{-shift t}` on force
+    /// and response, which turns `H(s)` into `H(s + shift)`.
+    pub fn shifted(&self, shift: f64) -> Result<StateSpace, LtiError> {
+        let a = &self.a + faer::Scale(shift) * crate::linalg::eye(self.nstates());
+        Self::new(
+            self.domain,
+            a,
+            self.b.clone(),
+            self.c.clone(),
+            self.d.clone(),
+            self.inputs.clone(),
+            self.outputs.clone(),
+        )
+    }
+
     /// A model with default names `u1..um`, `y1..yp`.
     pub fn with_default_names(
         domain: Domain,

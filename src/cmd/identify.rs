@@ -6,21 +6,26 @@ use avc_ident::frf::Frf;
 use avc_ident::import::read_frf;
 use avc_ident::lti::StateSpace;
 use avc_ident::model_io::write_model;
+use avc_ident::refine::{refine, RefineOptions, Refined};
 use avc_ident::subspace::fit::{fit_report, to_db};
 use avc_ident::subspace::order::DEFAULT_REL_TOL;
 use avc_ident::subspace::{
     identify_continuous, identify_discrete, identify_equidistant, is_full_nyquist_grid,
     ContinuousOptions, Feedthrough, FrfData, Identified, Options, Order, Stability,
 };
+use avc_ident::zeros::channel_zeros;
 use std::path::PathBuf;
 
 /// Identify a state-space model from an FRF (McKelvey–Akçay–Ljung subspace method).
 ///
-/// Prints the singular values, the modes (Hz, damping %) and the fit per channel; writes the
-/// model JSON in real modal form with the FRF's channel names.
+/// Prints the singular values, the modes (Hz, damping %), the zeros of every channel and the fit
+/// per channel; writes the model JSON in real modal form with the FRF's channel names. With
+/// `--refine ml` the subspace model is refined by frequency-domain maximum likelihood (weighted
+/// nonlinear least squares, Levenberg-Marquardt on the modal form, stable by construction): the
+/// cost before and after and every mode's standard deviation are printed.
 ///
 /// Example: `avc identify --frf plant_frf.csv --order 6 --fmax 250 --inputs piezo1,piezo2,shaker
-/// --d-zero -o plant.json`
+/// --d-zero --refine ml -o plant.json`
 #[derive(clap::Args)]
 pub struct Args {
     /// FRF: CSV (ARCHITECTURE.md "FRF CSV") or UFF58 (function type 4, coherence type 6).
@@ -62,9 +67,19 @@ pub struct Args {
     /// Stability enforcement.
     #[arg(long, value_enum, default_value = "reflect")]
     stable: StableArg,
-    /// Frequency weighting: none, or coherence (mean coherence of the line's channels).
+    /// Frequency weighting: none, coherence (mean coherence of the line's channels), or std (the
+    /// FRF's `.std` columns: the subspace step weights each line by 1 / rms std of its channels,
+    /// the refinement each entry by 1 / std, the maximum-likelihood weighting).
     #[arg(long, value_enum, default_value = "none")]
     weight: WeightArg,
+    /// Refine the subspace model: `ml` = frequency-domain maximum likelihood (weighted nonlinear
+    /// least squares; unweighted unless --weight std). Continuous models only.
+    #[arg(long, value_enum)]
+    refine: Option<RefineArg>,
+    /// Decay rate (1/s) an exponential window added to the FRF (`avc impact` prints it): every pole
+    /// and zero of the model is shifted back by it (A + rate I), which removes the added damping.
+    #[arg(long)]
+    exp_decay: Option<f64>,
     /// Output model JSON.
     #[arg(short, long)]
     out: PathBuf,
@@ -83,10 +98,45 @@ enum StableArg {
     None,
 }
 
-#[derive(Clone, Copy, clap::ValueEnum)]
+#[derive(Clone, Copy, clap::ValueEnum, PartialEq)]
 enum WeightArg {
     None,
     Coherence,
+    Std,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum RefineArg {
+    Ml,
+}
+
+/// Per-line weights `1 / rms(std)` over the line's channels, scaled to a largest weight of 1
+/// (`inf` std: weight 0).
+fn std_weights(frf: &Frf) -> Result<Vec<f64>, String> {
+    let sd = frf.std().ok_or(
+        "--weight std: the FRF file has no .std columns (avc frf --estimator lpm or --std)",
+    )?;
+    let w: Vec<f64> = sd
+        .iter()
+        .map(|s| {
+            let n = (s.nrows() * s.ncols()) as f64;
+            let ms: f64 = s
+                .col_iter()
+                .flat_map(|c| c.iter().map(|v| v * v).collect::<Vec<_>>())
+                .sum::<f64>()
+                / n;
+            if ms > 0.0 && ms.is_finite() {
+                1.0 / ms.sqrt()
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let max = w.iter().copied().fold(0.0, f64::max);
+    if max <= 0.0 {
+        return Err("--weight std: every line has a zero or infinite std".into());
+    }
+    Ok(w.into_iter().map(|v| v / max).collect())
 }
 
 fn parse_order(s: &str) -> Result<Order, String> {
@@ -192,6 +242,55 @@ fn identify(
     Ok(id)
 }
 
+fn print_zeros(model: &StateSpace) -> CmdResult {
+    println!("zeros (upper half plane and real; Hz = |s| / 2 pi, LHP/RHP = sign of Re s):");
+    for (i, y) in model.outputs().iter().enumerate() {
+        for (j, u) in model.inputs().iter().enumerate() {
+            let z = channel_zeros(model, i, j)?;
+            let shown: Vec<String> = z
+                .iter()
+                .filter(|s| s.im >= 0.0)
+                .map(|s| {
+                    format!(
+                        "{:.3} Hz {}",
+                        s.norm() / (2.0 * std::f64::consts::PI),
+                        if s.re < 0.0 { "LHP" } else { "RHP" }
+                    )
+                })
+                .collect();
+            println!("  {y}/{u}: {}", shown.join(", "));
+        }
+    }
+    Ok(())
+}
+
+fn print_refined(r: &Refined) {
+    let dof = (r.residuals - r.params) as f64;
+    println!(
+        "refinement (ML, Levenberg-Marquardt, {} parameters, {} residuals, {} iterations): cost {:.6e} -> {:.6e} ({:.3e} -> {:.3e} per degree of freedom)",
+        r.params,
+        r.residuals,
+        r.iterations,
+        r.cost_before,
+        r.cost_after,
+        r.cost_before / dof,
+        r.cost_after / dof
+    );
+    println!(
+        "  {:>12}  {:>10}  {:>10}  {:>10}",
+        "freq [Hz]", "std [Hz]", "damping %", "std %"
+    );
+    for m in &r.modes {
+        println!(
+            "  {:>12.4}  {:>10.2e}  {:>10.4}  {:>10.2e}",
+            m.freq_hz,
+            m.freq_std_hz,
+            100.0 * m.zeta,
+            100.0 * m.zeta_std
+        );
+    }
+}
+
 fn print_summary(id: &Identified, model: &StateSpace, frf: &Frf) -> CmdResult {
     let s1 = id.singular_values[0];
     let shown = id.singular_values.len().min(2 * id.order + 4);
@@ -217,6 +316,7 @@ fn print_summary(id: &Identified, model: &StateSpace, frf: &Frf) -> CmdResult {
             if md.real { "real" } else { "pair" }
         );
     }
+    print_zeros(model)?;
     let fit = fit_report(model, frf.freqs_hz(), frf.h())?;
     println!(
         "fit (relative FRF error over {} lines, {}..{} Hz):",
@@ -247,16 +347,51 @@ pub fn run(a: Args) -> CmdResult {
     let weights = match a.weight {
         WeightArg::None => None,
         WeightArg::Coherence => Some(coherence_weights(&frf)?),
+        WeightArg::Std => Some(std_weights(&frf)?),
     };
     let id =
         identify(&a, &frf, weights.as_deref()).map_err(|e| format!("{}: {e}", a.frf.display()))?;
-    let (model, no_modal) = id.named_modal(frf.inputs().to_vec(), frf.outputs().to_vec())?;
+    let (mut model, no_modal) = id.named_modal(frf.inputs().to_vec(), frf.outputs().to_vec())?;
     if let Some(e) = no_modal {
         println!("note: no real modal form ({e}); the model is written as identified");
     }
+    let mut how = "subspace identification (McKelvey-Akcay-Ljung)".to_string();
+    if let Some(RefineArg::Ml) = a.refine {
+        let std = (a.weight == WeightArg::Std).then(|| frf.std()).flatten();
+        let before = fit_report(&model, frf.freqs_hz(), frf.h())?;
+        let options = RefineOptions {
+            estimate_d: !a.d_zero,
+            ..RefineOptions::default()
+        };
+        let r = refine(&model, frf.freqs_hz(), frf.h(), std, &options)
+            .map_err(|e| format!("{}: --refine ml: {e}", a.frf.display()))?;
+        println!(
+            "subspace model before refinement: fit {:.4e} ({:.1} dB) overall",
+            before.overall,
+            to_db(before.overall)
+        );
+        print_refined(&r);
+        model = r.model;
+        how.push_str(if std.is_some() {
+            " + ML refinement weighted by the FRF std"
+        } else {
+            " + unweighted nonlinear least-squares refinement"
+        });
+    }
+    if let Some(rate) = a.exp_decay {
+        if !(rate.is_finite() && rate >= 0.0) {
+            return Err(format!("--exp-decay must be finite and >= 0, found {rate}").into());
+        }
+        model = model.shifted(rate)?;
+        println!(
+            "exponential window removed: poles and zeros moved right by {rate} 1/s (damping ratio -{:.4} % at 100 Hz)",
+            100.0 * rate / (2.0 * std::f64::consts::PI * 100.0)
+        );
+        how.push_str(&format!(", exponential-window decay {rate} 1/s removed"));
+    }
     print_summary(&id, &model, &frf)?;
     let desc = format!(
-        "subspace identification (McKelvey-Akcay-Ljung) of {}: order {}, q = {}",
+        "{how} of {}: order {}, q = {}",
         a.frf.display(),
         id.order,
         id.q

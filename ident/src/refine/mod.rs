@@ -393,3 +393,131 @@ fn mode_estimate(theta: &[f64], cov: &Mat<f64>, ia: usize, iw: Option<usize>) ->
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_distr::StandardNormal;
+
+    /// Two modes (8 Hz, 2 %; 23 Hz, 1 %), one output, two inputs, D = 0, in real modal form.
+    fn truth() -> StateSpace {
+        let block = |f: f64, z: f64| {
+            let wn = 2.0 * PI * f;
+            (-z * wn, wn * (1.0 - z * z).sqrt())
+        };
+        let (s1, w1) = block(8.0, 0.02);
+        let (s2, w2) = block(23.0, 0.01);
+        let a = Mat::from_fn(4, 4, |i, j| match (i, j) {
+            (0, 0) | (1, 1) => s1,
+            (0, 1) => w1,
+            (1, 0) => -w1,
+            (2, 2) | (3, 3) => s2,
+            (2, 3) => w2,
+            (3, 2) => -w2,
+            _ => 0.0,
+        });
+        let b = Mat::from_fn(4, 2, |i, j| {
+            [[1.0, 0.4], [0.3, -0.8], [0.6, 1.2], [-0.5, 0.2]][i][j]
+        });
+        let c = Mat::from_fn(1, 4, |_, j| [30.0, 10.0, 40.0, -20.0][j]);
+        StateSpace::with_default_names(Domain::Continuous, a, b, c, Mat::zeros(1, 2)).unwrap()
+    }
+
+    fn grid() -> Vec<f64> {
+        (0..240).map(|k| 2.0 + 0.125 * k as f64).collect()
+    }
+
+    #[test]
+    fn recovers_an_exact_model_from_a_perturbed_start() {
+        let sys = truth();
+        let f = grid();
+        let g = sys.freqresp(&f).unwrap();
+        let mut a = sys.a().clone();
+        a[(0, 0)] *= 1.5;
+        a[(2, 3)] *= 1.01;
+        a[(3, 2)] *= 1.01;
+        let start = StateSpace::with_default_names(
+            Domain::Continuous,
+            a,
+            sys.b().clone(),
+            sys.c().clone(),
+            sys.d().clone(),
+        )
+        .unwrap();
+        let r = refine(&start, &f, &g, None, &RefineOptions::default()).unwrap();
+        assert!(
+            r.cost_after < 1e-12 * r.cost_before,
+            "{} -> {}",
+            r.cost_before,
+            r.cost_after
+        );
+        let want = sys.modes().unwrap();
+        for (m, w) in r.modes.iter().zip(&want) {
+            assert!(
+                (m.freq_hz - w.freq_hz).abs() < 1e-8 && (m.zeta - w.zeta).abs() < 1e-8,
+                "{m:?} vs {w:?}"
+            );
+        }
+        assert!(r.model.is_stable().unwrap());
+    }
+
+    /// Seeded Monte Carlo: FRF = truth + circular complex Gaussian noise of known std, refined with
+    /// 1/std weights; the reported 2-sigma intervals of both modes' frequency and damping must hold
+    /// the truth in about 95 % of the cases (400 intervals: 92 % to 98.5 % accepted).
+    #[test]
+    fn reported_standard_deviations_cover_the_truth() {
+        let sys = truth();
+        let f = grid();
+        let g0 = sys.freqresp(&f).unwrap();
+        let want = sys.modes().unwrap();
+        let sigma = 0.05;
+        let sd = vec![Mat::from_fn(1, 2, |_, _| sigma); f.len()];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+        let (mut inside, mut total) = (0, 0);
+        for _ in 0..100 {
+            let g: Vec<Mat<Complex64>> = g0
+                .iter()
+                .map(|gk| {
+                    Mat::from_fn(1, 2, |i, j| {
+                        let re: f64 = rng.sample(StandardNormal);
+                        let im: f64 = rng.sample(StandardNormal);
+                        gk[(i, j)] + Complex64::new(re, im) * (sigma / 2f64.sqrt())
+                    })
+                })
+                .collect();
+            let r = refine(&sys, &f, &g, Some(&sd), &RefineOptions::default()).unwrap();
+            for (m, w) in r.modes.iter().zip(&want) {
+                inside += usize::from((m.freq_hz - w.freq_hz).abs() <= 2.0 * m.freq_std_hz);
+                inside += usize::from((m.zeta - w.zeta).abs() <= 2.0 * m.zeta_std);
+                total += 2;
+            }
+        }
+        let coverage = inside as f64 / total as f64;
+        assert!((0.92..=0.985).contains(&coverage), "coverage {coverage}");
+    }
+
+    #[test]
+    fn bad_settings_are_named_errors() {
+        let sys = truth();
+        let f = grid();
+        let g = sys.freqresp(&f).unwrap();
+        let e = refine(&sys, &f[..3], &g[..3], None, &RefineOptions::default()).unwrap_err();
+        assert!(matches!(e, RefineError::TooFewData { .. }), "{e}");
+        let e = refine(&sys, &f, &g[..10], None, &RefineOptions::default()).unwrap_err();
+        assert!(matches!(e, RefineError::Shape { .. }), "{e}");
+        let mut a = sys.a().clone();
+        a[(0, 0)] = 1.0;
+        a[(1, 1)] = 1.0;
+        let unstable = StateSpace::with_default_names(
+            Domain::Continuous,
+            a,
+            sys.b().clone(),
+            sys.c().clone(),
+            sys.d().clone(),
+        )
+        .unwrap();
+        let e = refine(&unstable, &f, &g, None, &RefineOptions::default()).unwrap_err();
+        assert!(matches!(e, RefineError::NoModalForm(_)), "{e}");
+    }
+}
