@@ -1,0 +1,239 @@
+//! Issue 15 end to end: a rig record through `avc frf --estimator lpm` and `avc identify` (mode-1
+//! damping against the truth), `--refine ml` (cost, mode standard deviations, the ldv/piezo2 zeros
+//! near 50 Hz), and the named errors of the new options.
+
+use avc_analysis::rig::config::RigConfig;
+use avc_analysis::rig::truth::TruthModel;
+use avc_ident::model_io::read_model;
+use avc_ident::zeros::channel_zeros;
+use num_complex::Complex64;
+use std::path::PathBuf;
+use std::process::Command;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("avc-lpm-refine-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn avc(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_avc"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn s(p: &std::path::Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The zero of ldv/piezo2 nearest 50 Hz (upper half plane).
+fn zero_near_50_hz(model: &avc_ident::lti::StateSpace) -> Complex64 {
+    let y = model.outputs().iter().position(|n| n == "ldv").unwrap();
+    let u = model.inputs().iter().position(|n| n == "piezo2").unwrap();
+    channel_zeros(model, y, u)
+        .unwrap()
+        .into_iter()
+        .filter(|z| z.im > 0.0)
+        .min_by(|a, b| {
+            let d = |z: &Complex64| (z.norm() / (2.0 * std::f64::consts::PI) - 50.0).abs();
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap()
+}
+
+/// The issue's rig measurement (plant path, 0-250 Hz, 60 averages' worth of samples, seed 1):
+/// Hann H1 puts mode 1 at 0.851 % damping (truth 0.730 %); the LPM on the same record gets it
+/// within 5 % (0.7295 % measured). With one more mode than the band holds (order 8) and the ML
+/// refinement, the ldv/piezo2 zero pair near 50 Hz is in the left half plane within 5 % of the
+/// truth's (50.16 Hz vs 50.22 Hz measured; order 6 cannot place it: the truncated modes'
+/// residual is missing from a 6-state strictly proper model, see README).
+#[test]
+fn rig_record_through_lpm_gets_mode_1_damping_and_the_50_hz_zero() {
+    let d = scratch("rig");
+    let (rec, h1, lpm) = (d.join("rec.csv"), d.join("h1.csv"), d.join("lpm.csv"));
+    let (code, _, err) = avc(&[
+        "rig",
+        "measure",
+        "--path",
+        "plant",
+        "--band",
+        "0:250",
+        "--averages",
+        "60",
+        "--seed",
+        "1",
+        "-o",
+        s(&h1),
+        "--record",
+        s(&rec),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = avc(&[
+        "frf",
+        "--input",
+        s(&rec),
+        "--excitation",
+        "piezo1,piezo2,shaker",
+        "--response",
+        "ldv",
+        "--estimator",
+        "lpm",
+        "--fmin",
+        "1",
+        "--fmax",
+        "250",
+        "-o",
+        s(&lpm),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("17 lines per window, 5 dof"), "{out}");
+    let truth = TruthModel::new(&RigConfig::default()).unwrap();
+    let zeta1 = truth.zeta[0];
+    let model = d.join("m6.json");
+    let (code, _, err) = avc(&[
+        "identify",
+        "--frf",
+        s(&lpm),
+        "--order",
+        "6",
+        "--fmax",
+        "250",
+        "--d-zero",
+        "-o",
+        s(&model),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let m6 = read_model(&model).unwrap();
+    let mode1 = m6.modes().unwrap()[0];
+    assert!(
+        (mode1.zeta / zeta1 - 1.0).abs() < 0.05,
+        "mode 1 damping {} vs truth {zeta1}",
+        mode1.zeta
+    );
+    let refined = d.join("m8.json");
+    let (code, out, err) = avc(&[
+        "identify",
+        "--frf",
+        s(&lpm),
+        "--order",
+        "8",
+        "--fmax",
+        "250",
+        "--d-zero",
+        "--refine",
+        "ml",
+        "-o",
+        s(&refined),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("refinement (ML"), "{out}");
+    let z = zero_near_50_hz(&read_model(&refined).unwrap());
+    let zt = zero_near_50_hz(&truth.sys);
+    assert!(z.re < 0.0, "zero {z} in the right half plane");
+    assert!(
+        (z.norm() / zt.norm() - 1.0).abs() < 0.05,
+        "zero {z} vs truth {zt}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// `--refine ml` on the embedded plant FRF: the cost drops, the fit does not get worse, and every
+/// mode gets a standard deviation.
+#[test]
+fn refine_ml_lowers_the_cost_on_the_rig_plant() {
+    let d = scratch("refine");
+    let frf = concat!(env!("CARGO_MANIFEST_DIR"), "/datasets/rig/plant_frf.csv");
+    let out_model = d.join("m.json");
+    let (code, out, err) = avc(&[
+        "identify",
+        "--frf",
+        frf,
+        "--order",
+        "6",
+        "--fmax",
+        "250",
+        "--d-zero",
+        "--refine",
+        "ml",
+        "-o",
+        s(&out_model),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("refinement (ML"))
+        .expect(&out);
+    let costs: Vec<f64> = line
+        .split("cost ")
+        .nth(1)
+        .unwrap()
+        .split(" (")
+        .next()
+        .unwrap()
+        .split(" -> ")
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!(costs[1] < costs[0], "{line}");
+    let db = |prefix: &str| -> f64 {
+        let l = out
+            .lines()
+            .find(|l| l.trim_start().starts_with(prefix))
+            .expect(&out);
+        l.split('(')
+            .nth(1)
+            .unwrap()
+            .split(" dB")
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert!(
+        db("overall:") <= db("subspace model before refinement"),
+        "{out}"
+    );
+    assert!(out.contains("std [Hz]"), "{out}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn new_options_reject_bad_input_with_exit_2() {
+    let d = scratch("bad");
+    let frf = concat!(env!("CARGO_MANIFEST_DIR"), "/datasets/rig/plant_frf.csv");
+    let m = d.join("m.json");
+    let cases: [(&[&str], &str); 3] = [
+        (&["--weight", "std"], "no .std columns"),
+        (
+            &["--refine", "ml", "--domain", "discrete", "--ts", "0.0005"],
+            "continuous model",
+        ),
+        (&["--exp-decay=-1"], "--exp-decay must be"),
+    ];
+    for (extra, needle) in cases {
+        let mut args = vec![
+            "identify",
+            "--frf",
+            frf,
+            "--order",
+            "6",
+            "--fmax",
+            "250",
+            "-o",
+            s(&m),
+        ];
+        args.extend_from_slice(extra);
+        let (code, _, err) = avc(&args);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(
+            err.contains(needle) && err.trim_end().lines().count() == 1,
+            "{extra:?}: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
