@@ -16,6 +16,8 @@
 //! - [`table`]: the numeric CSV layer both files share;
 //! - [`uff`]: Universal File Format dataset 58 (ASCII and binary 58b), read and write;
 //! - [`mat`]: MATLAB MAT v5 reader (numeric, char, struct and cell arrays);
+//! - [`impact`]: hammer tests: one record per hit, force/exponential windows, overload and
+//!   double-hit rejection, H1/H2;
 //! - [`import`]: FRFs and time records from CSV, UFF or MAT files, by extension or format;
 //! - [`fsio`]: atomic output files.
 
@@ -24,6 +26,7 @@ pub mod discretize;
 pub mod freqresp;
 pub mod frf;
 pub mod fsio;
+pub mod impact;
 pub mod import;
 pub mod linalg;
 pub mod lpm;

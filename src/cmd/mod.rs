@@ -6,6 +6,7 @@ pub mod convert;
 pub mod design;
 pub mod frf;
 pub mod identify;
+pub mod impact;
 pub mod input;
 pub mod inspect;
 pub mod paper;
