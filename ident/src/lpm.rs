@@ -42,6 +42,9 @@ use realfft::RealFftPlanner;
 /// The default polynomial degree R.
 pub const DEFAULT_DEGREE: usize = 2;
 
+/// The largest polynomial degree accepted.
+pub const MAX_DEGREE: usize = 6;
+
 /// Why an LPM estimate cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LpmError {
@@ -51,6 +54,8 @@ pub enum LpmError {
     DuplicatedChannel(String),
     #[error("LPM half-width must be at least 1, found 0")]
     ZeroHalfWidth,
+    #[error("LPM degree {0} is above the largest supported, {MAX_DEGREE}")]
+    DegreeTooHigh(usize),
     #[error("LPM with degree {degree} and half-width {half_width} for {inputs} input(s) has {dof} degrees of freedom: the window of {window} lines must hold more than the {unknowns} local unknowns (raise --lpm-half-width or lower --lpm-degree)")]
     Underdetermined {
         degree: usize,
@@ -108,6 +113,9 @@ impl LpmConfig {
 
     /// Degrees of freedom of the noise estimate `q = 2n + 1 - (R + 1)(m + 1)`, checked `>= 1`.
     pub fn dof(&self, inputs: usize) -> Result<usize, LpmError> {
+        if self.degree > MAX_DEGREE {
+            return Err(LpmError::DegreeTooHigh(self.degree));
+        }
         let n = self.half_width_for(inputs);
         if n == 0 {
             return Err(LpmError::ZeroHalfWidth);
@@ -272,6 +280,8 @@ struct LocalSolver {
     work: Vec<Complex64>,
     /// Input scales (1 / rms over the window).
     scale: Vec<f64>,
+    /// Power moments of the window ([`LocalSolver::solve`]).
+    moments: Vec<Complex64>,
     g: Vec<Complex64>,
     noise_var: Vec<f64>,
     inv_diag: Vec<f64>,
@@ -291,6 +301,7 @@ impl LocalSolver {
             theta: vec![Complex64::ZERO; p * nu],
             work: vec![Complex64::ZERO; m],
             scale: vec![0.0; m],
+            moments: vec![Complex64::ZERO; (2 * degree + 1) * (1 + m + m * (m + 1) / 2)],
             g: vec![Complex64::ZERO; p * m],
             noise_var: vec![0.0; p],
             inv_diag: vec![0.0; m],
@@ -339,14 +350,66 @@ impl LocalSolver {
                 pw *= x;
             }
         }
-        // Lower triangle of conj(M), M = Phi^H Phi: gram[a][b] = sum_t phi_ta conj(phi_tb).
-        for a in 0..nu {
-            for b in 0..=a {
-                let mut acc = Complex64::ZERO;
-                for t in 0..l {
-                    acc += self.phi[t * nu + a] * self.phi[t * nu + b].conj();
+        // Lower triangle of conj(M), M = Phi^H Phi: gram[a][b] = sum_t phi_ta conj(phi_tb), from
+        // the power moments of the window (every entry is a moment of order s + s' <= 2R):
+        // p_q = sum x^q, a_jq = sum x^q u_j, b_jiq = sum x^q u_j conj(u_i) (inputs scaled).
+        let nq = 2 * deg + 1;
+        self.moments.iter_mut().for_each(|v| *v = Complex64::ZERO);
+        let npairs = m * (m + 1) / 2;
+        for t in 0..l {
+            let x = ((start + t) as f64 - k as f64) * inv_n;
+            let mut xs = [0.0; 2 * MAX_DEGREE + 1];
+            let mut pw = 1.0;
+            for v in xs.iter_mut().take(nq) {
+                *v = pw;
+                pw *= x;
+            }
+            for q in 0..nq {
+                self.moments[q].re += xs[q];
+            }
+            let mut pair = 0;
+            for j in 0..m {
+                let uj = u[j][start + t] * self.scale[j];
+                let aj = &mut self.moments[nq * (1 + j)..nq * (2 + j)];
+                for q in 0..nq {
+                    aj[q] += uj * xs[q];
                 }
-                self.gram[a * nu + b] = acc;
+                for i in 0..=j {
+                    let prod = uj * (u[i][start + t] * self.scale[i]).conj();
+                    let off = nq * (1 + m + pair);
+                    let bji = &mut self.moments[off..off + nq];
+                    for q in 0..nq {
+                        bji[q] += prod * xs[q];
+                    }
+                    pair += 1;
+                }
+            }
+        }
+        debug_assert_eq!(self.moments.len(), nq * (1 + m + npairs));
+        // Column c: transient power c (c <= deg), or input j at power s.
+        let kind = |c: usize| -> (Option<usize>, usize) {
+            if c <= deg {
+                (None, c)
+            } else {
+                let r = c - deg - 1;
+                (Some(r % m), deg - r / m)
+            }
+        };
+        let pair_index = |j: usize, i: usize| j * (j + 1) / 2 + i;
+        for a in 0..nu {
+            let (ja, sa) = kind(a);
+            for b in 0..=a {
+                let (jb, sb) = kind(b);
+                let q = sa + sb;
+                self.gram[a * nu + b] = match (ja, jb) {
+                    (None, None) => self.moments[q],
+                    (Some(j), None) => self.moments[nq * (1 + j) + q],
+                    (None, Some(j)) => self.moments[nq * (1 + j) + q].conj(),
+                    (Some(j), Some(i)) if i <= j => {
+                        self.moments[nq * (1 + m + pair_index(j, i)) + q]
+                    }
+                    (Some(j), Some(i)) => self.moments[nq * (1 + m + pair_index(i, j)) + q].conj(),
+                };
             }
         }
         let scale = (0..nu)
