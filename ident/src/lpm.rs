@@ -364,22 +364,22 @@ impl LocalSolver {
                 *v = pw;
                 pw *= x;
             }
-            for q in 0..nq {
-                self.moments[q].re += xs[q];
+            let xs = &xs[..nq];
+            for (v, &p) in self.moments[..nq].iter_mut().zip(xs) {
+                v.re += p;
             }
             let mut pair = 0;
             for j in 0..m {
                 let uj = u[j][start + t] * self.scale[j];
                 let aj = &mut self.moments[nq * (1 + j)..nq * (2 + j)];
-                for q in 0..nq {
-                    aj[q] += uj * xs[q];
+                for (v, &p) in aj.iter_mut().zip(xs) {
+                    *v += uj * p;
                 }
-                for i in 0..=j {
-                    let prod = uj * (u[i][start + t] * self.scale[i]).conj();
+                for (ui, si) in u.iter().zip(&self.scale).take(j + 1) {
+                    let prod = uj * (ui[start + t] * si).conj();
                     let off = nq * (1 + m + pair);
-                    let bji = &mut self.moments[off..off + nq];
-                    for q in 0..nq {
-                        bji[q] += prod * xs[q];
+                    for (v, &p) in self.moments[off..off + nq].iter_mut().zip(xs) {
+                        *v += prod * p;
                     }
                     pair += 1;
                 }
