@@ -1,7 +1,7 @@
 //! One simulated second (2000 steps at 2 kHz) of the closed loop with MPC+DRC on the rig's
 //! truth model (20 states, sensor and actuator noise, amplifier limit), the controller designed
 //! on the 6-state plant identified from the rig (`tests/data/rig_plant.json`) with the settings
-//! of `datasets/rig/design.toml` (as `tests/experiments.rs`). Target: >= 100x faster than real
+//! of `datasets/rig/design.toml` (as `tests/analysis/experiments.rs`). Target: >= 100x faster than real
 //! time, i.e. < 10 ms per iteration.
 
 use avc_analysis::experiments::{BaselineSettings, ControllerKind, ExperimentContext, Scenario};
@@ -16,8 +16,7 @@ fn bench(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let plant = read_model(&root.join("tests/data/rig_plant.json")).unwrap();
     let dist = read_model(&root.join("../datasets/appendix_a/disturbance.json")).unwrap();
-    let settings = std::fs::read_to_string(root.join("../datasets/rig/design.toml")).unwrap();
-    let config: DesignConfig = toml::from_str(&settings).unwrap();
+    let config = DesignConfig::read(&root.join("../datasets/rig/design.toml")).unwrap();
     let design = RepetitiveDesign::new(&plant, &dist, &config).unwrap();
     let ctx = ExperimentContext::new(&RigConfig::default(), &design, &BaselineSettings::default())
         .unwrap();

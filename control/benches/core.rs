@@ -3,7 +3,7 @@
 //! active) and on a random 10-variable / 40-constraint QP, the RLS update, one LQG and one PID
 //! step.
 
-#[path = "../tests/common/mod.rs"]
+#[path = "../tests/control/common/mod.rs"]
 mod common;
 
 use avc_control::controller::Controller;

@@ -2,6 +2,11 @@
 //! the paper's design size (8 and 18 augmented states), against the equivalent full-horizon MPC
 //! (N*m = 40 decision variables) solved by Clarabel on the same instance.
 //!
+//! `kernel_*`: the matrix-vector products of one step (the controller's online path) at the
+//! design's sizes, in nalgebra (what `RepetitiveMpc` and the Kalman observer use) against faer
+//! (the offline design's library) and a plain loop, all into preallocated storage: the
+//! measured basis of the choice of nalgebra on the controller path (ARCHITECTURE.md).
+//!
 //! Run: `cargo bench -p avc-control --bench mpc_step -- --warm-up-time 1 --measurement-time 3`
 
 use avc_control::controller::Controller;
@@ -177,5 +182,49 @@ fn bench_full_horizon(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_steps, bench_full_horizon);
+/// `y = M x` at the sizes of one step: the observer update (n_aug x n_aug, n_aug x p), the
+/// Laguerre gain (m x n_aug after the projection, n_eta x n_aug), in nalgebra, faer and a loop.
+fn bench_kernels(c: &mut Criterion) {
+    for (rows, cols) in [(8, 8), (18, 18), (10, 18), (2, 18)] {
+        let f = |i: usize, j: usize| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.5;
+        let na = nalgebra::DMatrix::<f64>::from_fn(rows, cols, f);
+        let xa = nalgebra::DVector::<f64>::from_fn(cols, |j, _| f(j, 1));
+        let mut ya = nalgebra::DVector::<f64>::zeros(rows);
+        c.bench_function(&format!("kernel_nalgebra_gemv_{rows}x{cols}"), |b| {
+            b.iter(|| {
+                ya.gemv(1.0, black_box(&na), black_box(&xa), 0.0);
+                black_box(ya[0])
+            })
+        });
+        let fa = Mat::<f64>::from_fn(rows, cols, f);
+        let xf = Mat::<f64>::from_fn(cols, 1, |j, _| f(j, 1));
+        let mut yf = Mat::<f64>::zeros(rows, 1);
+        c.bench_function(&format!("kernel_faer_gemv_{rows}x{cols}"), |b| {
+            b.iter(|| {
+                faer::linalg::matmul::matmul(
+                    yf.as_mut(),
+                    faer::Accum::Replace,
+                    black_box(&fa).as_ref(),
+                    black_box(&xf).as_ref(),
+                    1.0,
+                    faer::Par::Seq,
+                );
+                black_box(yf[(0, 0)])
+            })
+        });
+        let xs: Vec<f64> = (0..cols).map(|j| f(j, 1)).collect();
+        let mut ys = vec![0.0; rows];
+        c.bench_function(&format!("kernel_loop_gemv_{rows}x{cols}"), |b| {
+            b.iter(|| {
+                let (m, x) = (black_box(&na), black_box(&xs));
+                for (i, y) in ys.iter_mut().enumerate() {
+                    *y = (0..cols).map(|j| m[(i, j)] * x[j]).sum();
+                }
+                black_box(ys[0])
+            })
+        });
+    }
+}
+
+criterion_group!(benches, bench_steps, bench_full_horizon, bench_kernels);
 criterion_main!(benches);

@@ -8,16 +8,20 @@
 //! - [`laguerre`]: Wang's discrete Laguerre networks (eq. 13-15);
 //! - [`mpc`]: the repetitive Laguerre MPC: offline design, input constraints, online controller;
 //! - [`design`]: the complete design of `avc design` and its JSON;
+//! - [`design_config`]: reading the design settings TOML ([`design::DesignConfig::read`]);
+//! - [`step_timing`]: the wall time of the MPC's online step (the figure `avc design` prints);
 //! - [`design_file`]: reading a design JSON back (rebuilt from its stored models, checked);
 //! - [`lqg`], [`pid`]: the baseline controllers of issue 7;
 //! - [`check`]: the shared [`check::MatrixError`] for malformed matrix arguments;
-//! - [`controller`]: the real-time [`controller::Controller`] trait.
+//! - [`controller`]: the real-time [`controller::Controller`] trait;
+//! - [`testing`]: the trait's contract as checks (shapes, reset, no allocation) for tests.
 //!
 //! Every controller implements [`controller::Controller`], whose online `step` allocates nothing.
 
 pub mod check;
 pub mod controller;
 pub mod design;
+pub mod design_config;
 pub mod design_file;
 pub mod internal_model;
 pub mod kalman;
@@ -28,3 +32,5 @@ pub mod pid;
 pub mod qp;
 pub mod riccati;
 pub mod rls;
+pub mod step_timing;
+pub mod testing;

@@ -4,9 +4,17 @@
 //! (Golub & Van Loan, Alg. 7.4.2). Then `G(x) = D + (C Q) (xI - H)^-1 (Q^T B)`, and each
 //! point needs only an O(n^2) Hessenberg elimination with partial pivoting.
 
-use crate::lti::StateSpace;
 use faer::Mat;
 use num_complex::Complex64;
+
+/// The matrices `(A, B, C, D)` of a state-space model `x' = A x + B u`, `y = C x + D u` (the
+/// models of `crate::lti` implement it), all a [`Resolvent`] needs.
+pub trait Realization {
+    fn a(&self) -> &Mat<f64>;
+    fn b(&self) -> &Mat<f64>;
+    fn c(&self) -> &Mat<f64>;
+    fn d(&self) -> &Mat<f64>;
+}
 
 /// Precomputed Hessenberg form of a model, evaluated at any point `x` by [`Resolvent::eval`].
 pub struct Resolvent {
@@ -65,7 +73,7 @@ pub fn hessenberg(a: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
 
 impl Resolvent {
     /// Reduce the model's A to Hessenberg form and project B and C.
-    pub fn new(sys: &StateSpace) -> Self {
+    pub fn new(sys: &impl Realization) -> Self {
         let (h, q) = hessenberg(sys.a());
         Self {
             cq: sys.c() * &q,

@@ -6,6 +6,7 @@
 use crate::frf::{self, Frf, FrfFileError};
 use crate::fsio::WriteError;
 use crate::mat::{self, MatError};
+pub use crate::names::{channel_name, unique_names};
 use crate::record::{self, RecordFileError, TimeRecord};
 use crate::uff::{self, Encoding, Precision, UffError};
 use std::path::{Path, PathBuf};
@@ -211,42 +212,4 @@ pub fn write_data(
         }
         _ => Err(content(path)("MAT files are read, not written".into())),
     }
-}
-
-/// A valid channel name from a file's label: `+` dropped, blanks and other characters outside
-/// letters, digits, `_` and `-` replaced by `_` (`Mic 01` -> `Mic_01`, `1+Z` -> `1Z`); `ch` if
-/// nothing is left.
-pub fn channel_name(raw: &str) -> String {
-    let s: String = raw
-        .trim()
-        .chars()
-        .filter(|&c| c != '+')
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '_' || c == '-' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    if s.is_empty() {
-        "ch".into()
-    } else {
-        s
-    }
-}
-
-/// The names with repeats made unique by `_2`, `_3`, ... suffixes.
-pub fn unique_names(names: Vec<String>) -> Vec<String> {
-    let mut out: Vec<String> = Vec::with_capacity(names.len());
-    for n in names {
-        let mut candidate = n.clone();
-        let mut k = 2;
-        while out.contains(&candidate) {
-            candidate = format!("{n}_{k}");
-            k += 1;
-        }
-        out.push(candidate);
-    }
-    out
 }

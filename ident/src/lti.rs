@@ -158,6 +158,21 @@ pub fn validate_names(field: &'static str, names: &[String], count: usize) -> Re
     Ok(())
 }
 
+impl crate::freqresp::Realization for StateSpace {
+    fn a(&self) -> &Mat<f64> {
+        StateSpace::a(self)
+    }
+    fn b(&self) -> &Mat<f64> {
+        StateSpace::b(self)
+    }
+    fn c(&self) -> &Mat<f64> {
+        StateSpace::c(self)
+    }
+    fn d(&self) -> &Mat<f64> {
+        StateSpace::d(self)
+    }
+}
+
 impl StateSpace {
     /// A validated model. `a` is n x n, `b` n x m, `c` p x n, `d` p x m; all entries finite;
     /// `inputs` has m names and `outputs` p names.

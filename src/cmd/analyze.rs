@@ -2,7 +2,7 @@
 
 use super::input::{FormatArg, MatArgs};
 use super::CmdResult;
-use avc_analysis::evaluate::{evaluate_runs, AnalyzeSettings, Results};
+use avc_analysis::evaluate::{evaluate_runs, write_results, AnalyzeSettings, Results};
 use avc_analysis::runs::{read_runs, run_file};
 use std::path::PathBuf;
 
@@ -56,9 +56,7 @@ pub fn run(a: Args) -> CmdResult {
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let mut json = serde_json::to_string_pretty(&results)?;
-    json.push('\n');
-    avc_ident::fsio::write_atomic(&a.out, json.as_bytes())?;
+    write_results(&results, &a.out)?;
     print_table(&results);
     println!("wrote {}", a.out.display());
     Ok(())

@@ -1,13 +1,11 @@
 //! `avc design`: the repetitive Laguerre MPC of the paper, offline design and real-time figure.
 
 use super::CmdResult;
-use avc_control::controller::Controller;
 use avc_control::design::{DesignConfig, RepetitiveDesign};
-use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions};
+use avc_control::step_timing::time_mpc_steps;
 use avc_ident::fsio::{ensure_not_input, write_atomic};
 use avc_ident::model_io::read_model;
 use std::path::PathBuf;
-use std::time::Instant;
 
 /// Design the repetitive MPC (+ DRC) for a plant and a disturbance generator.
 ///
@@ -37,11 +35,6 @@ pub struct Args {
     timing_steps: usize,
 }
 
-fn read_config(path: &PathBuf) -> Result<DesignConfig, Box<dyn std::error::Error>> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()).into())
-}
-
 pub fn run(a: Args) -> CmdResult {
     let mut inputs = vec![a.plant.as_path(), a.disturbance.as_path()];
     if let Some(c) = &a.config {
@@ -49,22 +42,22 @@ pub fn run(a: Args) -> CmdResult {
     }
     ensure_not_input(&a.out, &inputs)?;
     let config = match &a.config {
-        Some(p) => read_config(p)?,
+        Some(p) => DesignConfig::read(p)?,
         None => DesignConfig::default(),
     };
     let plant = read_model(&a.plant)?;
     let dist = read_model(&a.disturbance)?;
     let d = RepetitiveDesign::new(&plant, &dist, &config)?;
     report(&d);
-    let (median, p99, worst) = time_steps(&d, a.timing_steps)?;
+    let t = time_mpc_steps(&d, a.timing_steps)?;
     println!(
         "real time: step median {:.2} us, 99th percentile {:.2} us, worst {:.2} us over {} steps (period {:.0} us, {:.0}x margin at the median)",
-        median * 1e6,
-        p99 * 1e6,
-        worst * 1e6,
-        a.timing_steps,
+        t.median_s * 1e6,
+        t.p99_s * 1e6,
+        t.worst_s * 1e6,
+        t.steps,
         config.ts * 1e6,
-        config.ts / median.max(1e-12)
+        config.ts / t.median_s.max(1e-12)
     );
     write_atomic(&a.out, d.to_json().as_bytes())?;
     println!("wrote {}", a.out.display());
@@ -111,73 +104,17 @@ fn report(d: &RepetitiveDesign) {
     );
 }
 
-/// Median, 99th-percentile and worst wall time of one controller step in a closed loop with the design's plant
-/// driven by a unit 16 Hz disturbance (through H), with the design's constraints and DRC.
-fn time_steps(
-    d: &RepetitiveDesign,
-    steps: usize,
-) -> Result<(f64, f64, f64), Box<dyn std::error::Error>> {
-    let mut ctl = RepetitiveMpc::new(d, RuntimeOptions::from_design(d))?;
-    let sys = &d.plant.sys;
-    let (n, m) = (sys.nstates(), sys.ninputs());
-    let mut x = vec![0.0; n];
-    let mut xn = vec![0.0; n];
-    let mut y = vec![0.0; sys.noutputs()];
-    let mut u = vec![0.0; m];
-    let mut times = Vec::with_capacity(steps);
-    for k in 0..steps {
-        for (r, yr) in y.iter_mut().enumerate() {
-            *yr = (0..n).map(|j| sys.c()[(r, j)] * x[j]).sum();
-        }
-        let t0 = Instant::now();
-        ctl.step(&y, &mut u);
-        times.push(t0.elapsed().as_secs_f64());
-        let dist = (2.0 * std::f64::consts::PI * 16.0 * k as f64 * d.config.ts).sin();
-        for (r, xr) in xn.iter_mut().enumerate() {
-            *xr = (0..n).map(|j| sys.a()[(r, j)] * x[j]).sum::<f64>()
-                + (0..m).map(|j| sys.b()[(r, j)] * u[j]).sum::<f64>()
-                + (0..d.plant.h.ncols())
-                    .map(|j| d.plant.h[(r, j)] * dist)
-                    .sum::<f64>();
-        }
-        std::mem::swap(&mut x, &mut xn);
-    }
-    times.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
-    let at = |q: f64| {
-        times
-            .get((q * steps as f64) as usize)
-            .copied()
-            .unwrap_or(0.0)
-    };
-    let worst = times.last().copied().unwrap_or(0.0);
-    Ok((at(0.5), at(0.99), worst))
-}
-
 #[cfg(test)]
 mod tests {
     use avc_control::design::DesignConfig;
-    use avc_control::mpc::design::LaguerreBasis;
-
-    #[test]
-    fn config_toml_overrides_only_what_it_names() {
-        let c: DesignConfig = toml::from_str(
-            "internal_model = \"full\"\n[mpc]\nbasis = \"scaled\"\n[constraints]\nhorizon = 20\n",
-        )
-        .unwrap();
-        assert_eq!(c.internal_model, "full");
-        assert_eq!(c.mpc.basis, LaguerreBasis::Scaled);
-        assert_eq!(c.mpc.horizon, 20);
-        assert_eq!(c.constraints.horizon, 20);
-        assert_eq!(c.constraints.umax, vec![200.0]);
-        assert!(toml::from_str::<DesignConfig>("[mpc]\nhorizn = 3\n").is_err());
-    }
+    use std::path::Path;
 
     /// `datasets/rig/design.toml` (the README's step-by-step pipeline) holds the rig settings
     /// `avc paper` derives from the rig (`analysis::paper::stages::design`).
     #[test]
     fn the_rig_design_settings_match_avc_paper() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/datasets/rig/design.toml");
-        let c: DesignConfig = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("datasets/rig/design.toml");
+        let c = DesignConfig::read(&path).unwrap();
         let rig = avc_analysis::rig::config::RigConfig::default();
         let gain = rig.amplifier.gain;
         let defaults = DesignConfig::default();

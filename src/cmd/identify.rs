@@ -3,15 +3,13 @@
 use super::input::FormatArg;
 use super::CmdResult;
 use avc_ident::frf::Frf;
+use avc_ident::identify::{coherence_weights, identify, Target};
 use avc_ident::import::read_frf;
 use avc_ident::lti::StateSpace;
 use avc_ident::model_io::write_model;
-use avc_ident::subspace::fit::{fit_report, to_db};
+use avc_ident::subspace::fit::{to_db, FitReport};
 use avc_ident::subspace::order::DEFAULT_REL_TOL;
-use avc_ident::subspace::{
-    identify_continuous, identify_discrete, identify_equidistant, is_full_nyquist_grid,
-    ContinuousOptions, Feedthrough, FrfData, Identified, Options, Order, Stability,
-};
+use avc_ident::subspace::{Feedthrough, Identified, Options, Order, Stability};
 use std::path::PathBuf;
 
 /// Identify a state-space model from an FRF (McKelvey–Akçay–Ljung subspace method).
@@ -100,33 +98,6 @@ fn parse_order(s: &str) -> Result<Order, String> {
         .map_err(|_| format!("expected a positive integer or `auto`, found `{s}`"))
 }
 
-/// Per-line weights: the mean coherence of the line's channels, NaN as 0, clipped to [0, 1].
-fn coherence_weights(frf: &Frf) -> Result<Vec<f64>, String> {
-    let coh = frf
-        .coherence()
-        .ok_or("--weight coherence: the FRF file has no .coh columns")?;
-    Ok(coh
-        .iter()
-        .map(|c| {
-            let vals: Vec<f64> = c
-                .col_iter()
-                .flat_map(|col| col.iter().copied().collect::<Vec<_>>())
-                .collect();
-            let sum: f64 = vals
-                .iter()
-                .map(|&v| {
-                    if v.is_finite() {
-                        v.clamp(0.0, 1.0)
-                    } else {
-                        0.0
-                    }
-                })
-                .sum();
-            sum / vals.len() as f64
-        })
-        .collect())
-}
-
 fn selected(a: &Args, frf: Frf) -> Result<Frf, Box<dyn std::error::Error>> {
     let inputs: Vec<String> = a.inputs.clone().unwrap_or_else(|| frf.inputs().to_vec());
     let outputs: Vec<String> = a.outputs.clone().unwrap_or_else(|| frf.outputs().to_vec());
@@ -137,17 +108,21 @@ fn selected(a: &Args, frf: Frf) -> Result<Frf, Box<dyn std::error::Error>> {
     Ok(frf.band(a.fmin, fmax)?)
 }
 
-fn identify(
-    a: &Args,
-    frf: &Frf,
-    weights: Option<&[f64]>,
-) -> Result<Identified, Box<dyn std::error::Error>> {
-    let data = FrfData {
-        freqs_hz: frf.freqs_hz(),
-        g: frf.h(),
-        weights,
-    };
-    let common = Options {
+/// The model wanted, from the arguments (`--domain`, `--ts`, `--alpha`).
+fn target(a: &Args) -> Result<Target, String> {
+    match (a.domain, a.ts) {
+        (DomainArg::Continuous, None) => Ok(Target::Continuous { alpha: a.alpha }),
+        (DomainArg::Continuous, Some(_)) => Err("--ts is only for --domain discrete".into()),
+        (DomainArg::Discrete, None) => Err("--domain discrete needs --ts".into()),
+        (DomainArg::Discrete, Some(_)) if a.alpha.is_some() => {
+            Err("--alpha is only for --domain continuous".into())
+        }
+        (DomainArg::Discrete, Some(ts)) => Ok(Target::Discrete { ts }),
+    }
+}
+
+fn options(a: &Args) -> Options {
+    Options {
         order: a.order,
         q: a.q,
         feedthrough: if a.d_zero {
@@ -160,39 +135,10 @@ fn identify(
             StableArg::Shift => Stability::Shift,
             StableArg::None => Stability::None,
         },
-    };
-    let id = match (a.domain, a.ts) {
-        (DomainArg::Continuous, None) => {
-            println!("algorithm: continuous via the bilinear map + arbitrary-frequency subspace");
-            identify_continuous(
-                &data,
-                &ContinuousOptions {
-                    common,
-                    alpha: a.alpha,
-                },
-            )?
-        }
-        (DomainArg::Continuous, Some(_)) => {
-            return Err("--ts is only for --domain discrete".into());
-        }
-        (DomainArg::Discrete, None) => return Err("--domain discrete needs --ts".into()),
-        (DomainArg::Discrete, Some(ts)) => {
-            if a.alpha.is_some() {
-                return Err("--alpha is only for --domain continuous".into());
-            }
-            if weights.is_none() && is_full_nyquist_grid(frf.freqs_hz(), ts) {
-                println!("algorithm: discrete, equidistant grid (IDFT)");
-                identify_equidistant(&data, ts, None, &common)?
-            } else {
-                println!("algorithm: discrete, arbitrary frequencies");
-                identify_discrete(&data, ts, &common)?
-            }
-        }
-    };
-    Ok(id)
+    }
 }
 
-fn print_summary(id: &Identified, model: &StateSpace, frf: &Frf) -> CmdResult {
+fn print_summary(id: &Identified, model: &StateSpace, fit: &FitReport, frf: &Frf) -> CmdResult {
     let s1 = id.singular_values[0];
     let shown = id.singular_values.len().min(2 * id.order + 4);
     println!(
@@ -217,7 +163,6 @@ fn print_summary(id: &Identified, model: &StateSpace, frf: &Frf) -> CmdResult {
             if md.real { "real" } else { "pair" }
         );
     }
-    let fit = fit_report(model, frf.freqs_hz(), frf.h())?;
     println!(
         "fit (relative FRF error over {} lines, {}..{} Hz):",
         frf.nfreqs(),
@@ -246,22 +191,27 @@ pub fn run(a: Args) -> CmdResult {
     }
     let weights = match a.weight {
         WeightArg::None => None,
-        WeightArg::Coherence => Some(coherence_weights(&frf)?),
+        WeightArg::Coherence => Some(
+            coherence_weights(&frf)
+                .ok_or("--weight coherence: the FRF file has no .coh columns")?,
+        ),
     };
-    let id =
-        identify(&a, &frf, weights.as_deref()).map_err(|e| format!("{}: {e}", a.frf.display()))?;
-    let (model, no_modal) = id.named_modal(frf.inputs().to_vec(), frf.outputs().to_vec())?;
-    if let Some(e) = no_modal {
+    let target = target(&a).map_err(|e| format!("{}: {e}", a.frf.display()))?;
+    let found = identify(&frf, target, &options(&a), weights.as_deref())
+        .map_err(|e| format!("{}: {e}", a.frf.display()))?;
+    println!("algorithm: {}", found.algorithm.describe());
+    if let Some(e) = &found.no_modal_form {
         println!("note: no real modal form ({e}); the model is written as identified");
     }
-    print_summary(&id, &model, &frf)?;
+    let (id, model) = (&found.id, &found.model);
+    print_summary(id, model, &found.fit, &frf)?;
     let desc = format!(
         "subspace identification (McKelvey-Akcay-Ljung) of {}: order {}, q = {}",
         a.frf.display(),
         id.order,
         id.q
     );
-    write_model(&model, &a.out, Some(&desc))?;
+    write_model(model, &a.out, Some(&desc))?;
     println!("wrote {}", a.out.display());
     Ok(())
 }

@@ -8,7 +8,8 @@ use std::path::PathBuf;
 /// Reproduce the paper end to end on the virtual rig: measurements -> FRFs and coherence ->
 /// identification (6-state plant, 12-state disturbance model) -> repetitive MPC design -> every
 /// scenario (pulse, chirp, random, saturation) -> evaluation -> figures (PNG + SVG),
-/// `summary.md`, `summary.json` (deterministic) and `timing.json` (wall clock).
+/// `summary.md`, `summary.json` (deterministic) and `timing.json` (wall clock, printed too; git
+/// ignores it, so the committed report does not change from machine to machine).
 ///
 /// Example: `avc paper -o reports/paper`
 #[derive(clap::Args)]
@@ -47,6 +48,17 @@ pub fn run(a: Args) -> CmdResult {
         println!("{:>10}: {:.2} s", t.stage, t.seconds);
     }
     println!("{:>10}: {total:.2} s", "total");
+    println!("mean closed-loop step (truth-model update, noise, controller), us:");
+    for t in &run.timing.loop_steps {
+        println!(
+            "{:>10} {:>10}: {:.2} ({} steps)",
+            t.scenario, t.controller, t.mean_us, t.steps
+        );
+    }
+    println!(
+        "(wall times: this machine, not committed; also in {})",
+        a.out.join("timing.json").display()
+    );
     println!("wrote {} files to {}", run.files.len(), a.out.display());
     Ok(())
 }

@@ -43,7 +43,8 @@ pub use modes::{
     BAND_EDGE_GUARD, MIN_MODE_COHERENCE,
 };
 pub use results::{
-    read_results, ActuatorUse, AmplificationBand, Results, ResultsReadError, RunResult, VersusOpen,
+    read_results, write_results, ActuatorUse, AmplificationBand, Results, ResultsReadError,
+    RunResult, VersusOpen, RESULTS_FORMAT,
 };
-pub use run_set::{closed_loop_frfs, controller_frfs, evaluate_runs};
+pub use run_set::{closed_loop_frfs, controller_frfs, evaluate, evaluate_runs, Evaluation};
 pub use settings::{auto_nperseg, welch_plan, AnalyzeSettings, MIN_AVERAGES};

@@ -3,6 +3,7 @@
 use super::coherence::{AwayCoherence, CoherenceSummary};
 use super::metrics::{Saturation, Stats};
 use super::modes::ModeResult;
+use avc_ident::fsio::{write_atomic, WriteError};
 use std::path::{Path, PathBuf};
 
 /// Saturation statistics of one named actuator.
@@ -54,6 +55,8 @@ pub struct RunResult {
 /// The evaluation of a whole run set, deterministic (no timings, manifest order).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Results {
+    /// [`RESULTS_FORMAT`]: the reader refuses other versions.
+    pub format: String,
     pub scenario: String,
     pub disturbance: String,
     pub output: String,
@@ -74,6 +77,16 @@ pub struct Results {
     pub runs: Vec<RunResult>,
 }
 
+/// The format tag of RESULTS.json (`format`, the first field).
+pub const RESULTS_FORMAT: &str = "avc-analyze-results-1";
+
+/// Write `results` as RESULTS.json (pretty JSON, trailing newline) at `path`, atomically.
+pub fn write_results(results: &Results, path: &Path) -> Result<(), WriteError> {
+    let mut json = serde_json::to_string_pretty(results).expect("the results serialise");
+    json.push('\n');
+    write_atomic(path, json.as_bytes())
+}
+
 /// Why a RESULTS.json cannot be read.
 #[derive(Debug, thiserror::Error)]
 pub enum ResultsReadError {
@@ -85,8 +98,8 @@ pub enum ResultsReadError {
     },
     /// Not JSON, or JSON of another shape than `avc analyze` writes.
     #[error(
-        "{path}: not a RESULTS.json of `avc analyze` (expected an object with `scenario`, \
-         `u_max`, `judged_band_hz` and `runs`, each with `controller`, `output_rms`, \
+        "{path}: not a RESULTS.json of `avc analyze` (expected an object with `format`, \
+         `scenario`, `u_max`, `judged_band_hz` and `runs`, each with `controller`, `output_rms`, \
          `actuators`, `versus_open`): {source}"
     )]
     Schema {
@@ -94,6 +107,9 @@ pub enum ResultsReadError {
         #[source]
         source: serde_json::Error,
     },
+    /// A RESULTS.json of another format version.
+    #[error("{path}: RESULTS.json format `{found}`, this avc reads `{RESULTS_FORMAT}`")]
+    Format { path: PathBuf, found: String },
 }
 
 /// Read a RESULTS.json written by `avc analyze`.
@@ -102,8 +118,18 @@ pub fn read_results(path: &Path) -> Result<Results, ResultsReadError> {
         path: path.to_path_buf(),
         source,
     })?;
-    serde_json::from_str(&text).map_err(|source| ResultsReadError::Schema {
+    let schema = |source| ResultsReadError::Schema {
         path: path.to_path_buf(),
         source,
-    })
+    };
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(schema)?;
+    if let Some(found) = value.get("format").and_then(|f| f.as_str()) {
+        if found != RESULTS_FORMAT {
+            return Err(ResultsReadError::Format {
+                path: path.to_path_buf(),
+                found: found.to_string(),
+            });
+        }
+    }
+    serde_json::from_value(value).map_err(schema)
 }

@@ -6,17 +6,36 @@ use super::coherence::{coherence_away, coherence_summary};
 use super::error::EvalError;
 use super::metrics::{rms, saturation, stats};
 use super::modes::judge_modes;
-use super::results::{ActuatorUse, AmplificationBand, Results, RunResult, VersusOpen};
+use super::results::{
+    ActuatorUse, AmplificationBand, Results, RunResult, VersusOpen, RESULTS_FORMAT,
+};
 use super::settings::{welch_plan, AnalyzeSettings};
 use crate::runs::{RunSet, OBSERVER_ERROR_CHANNEL, OPEN_LOOP};
 use avc_ident::record::TimeRecord;
 use avc_ident::spectral::{estimate_frf, Estimator, FrfEstimate, WelchConfig};
 
+/// What [`evaluate`] computed: the numbers, and the closed-loop FRFs and the Welch plan they
+/// came from (for the figures: nothing needs to estimate them again).
+#[derive(Clone, Debug)]
+pub struct Evaluation {
+    pub results: Results,
+    /// The Welch plan of the closed-loop FRFs (also the one of the controller FRFs,
+    /// [`controller_frfs`]).
+    pub plan: WelchConfig,
+    /// [`closed_loop_frfs`] of every run, in manifest order.
+    pub closed: Vec<(String, FrfEstimate)>,
+}
+
+/// [`evaluate`]'s numbers alone (RESULTS.json of `avc analyze`).
+pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results, EvalError> {
+    evaluate(set, settings).map(|e| e.results)
+}
+
 /// Evaluate every run of `set` (paper Section 4): output RMS, actuator saturation, observer error,
 /// closed-loop FRF disturbance -> output with coherence and, against the `open` run when the set
 /// has one, the RMS ratio, the attenuation per excited mode, the band RMS ratio and the amplifying
 /// bands within the excitation band (module docs).
-pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results, EvalError> {
+pub fn evaluate(set: &RunSet, settings: &AnalyzeSettings) -> Result<Evaluation, EvalError> {
     let m = &set.manifest;
     let (first, shortest) = match (
         set.runs.first(),
@@ -28,10 +47,8 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
     let fs = first.fs_hz();
     let config = welch_plan(shortest, settings)?;
     let nperseg = config.nperseg;
-    let frfs: Vec<FrfEstimate> = closed_loop_frfs(set, &config)?
-        .into_iter()
-        .map(|(_, e)| e)
-        .collect();
+    let closed = closed_loop_frfs(set, &config)?;
+    let frfs: Vec<&FrfEstimate> = closed.iter().map(|(_, e)| e).collect();
     let open = set
         .runs
         .iter()
@@ -112,7 +129,8 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
             })
         })
         .collect::<Result<Vec<_>, EvalError>>()?;
-    Ok(Results {
+    let results = Results {
+        format: RESULTS_FORMAT.to_string(),
         scenario: m.scenario.clone(),
         disturbance: m.disturbance.clone(),
         output: m.output.clone(),
@@ -126,6 +144,11 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
         excitation_hz: m.excitation_hz,
         judged_band_hz,
         runs,
+    };
+    Ok(Evaluation {
+        results,
+        plan: config,
+        closed,
     })
 }
 

@@ -211,6 +211,24 @@ impl ControllerKind {
             ControllerKind::MpcPaper => "mpc-paper",
         }
     }
+
+    /// The name in figure legends (`open loop`, `MPC`, `MPC+DRC`, `PID`, `LQG (clipped)`,
+    /// `MPC (paper's saturation handling)`).
+    pub fn label(self) -> &'static str {
+        match self {
+            ControllerKind::Open => "open loop",
+            ControllerKind::Mpc => "MPC",
+            ControllerKind::MpcDrc => "MPC+DRC",
+            ControllerKind::Pid => "PID",
+            ControllerKind::Lqg => "LQG (clipped)",
+            ControllerKind::MpcPaper => "MPC (paper's saturation handling)",
+        }
+    }
+
+    /// The run names of `kinds`.
+    pub fn names(kinds: &[ControllerKind]) -> Vec<&'static str> {
+        kinds.iter().map(|k| k.name()).collect()
+    }
 }
 
 impl std::fmt::Display for ControllerKind {

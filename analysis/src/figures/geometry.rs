@@ -184,3 +184,26 @@ pub(super) fn clip_polyline(
     }
     pieces
 }
+
+/// Cosine of the turn beyond which [`split_at_sharp_turns`] ends a path (a turn of more than
+/// 120 degrees).
+pub(super) const SHARP_TURN_COS: f64 = -0.5;
+
+/// A pixel polyline cut at its sharp turns (direction changing by more than 120 degrees), the
+/// turning vertex shared by the two pieces.
+pub(super) fn split_at_sharp_turns(pixels: &[(i32, i32)]) -> Vec<&[(i32, i32)]> {
+    let mut pieces = Vec::new();
+    let mut start = 0;
+    for k in 1..pixels.len().saturating_sub(1) {
+        let (a, b, c) = (pixels[k - 1], pixels[k], pixels[k + 1]);
+        let u = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
+        let v = ((c.0 - b.0) as f64, (c.1 - b.1) as f64);
+        let norms = (u.0.hypot(u.1)) * (v.0.hypot(v.1));
+        if norms > 0.0 && (u.0 * v.0 + u.1 * v.1) / norms < SHARP_TURN_COS {
+            pieces.push(&pixels[start..=k]);
+            start = k;
+        }
+    }
+    pieces.push(&pixels[start..]);
+    pieces
+}

@@ -168,12 +168,24 @@ pub(super) fn draw_path<DB: DrawingBackend>(
     style: &Style,
 ) -> Result<(), FigureError> {
     let shape = style.shape();
-    match style.dash {
-        Dash::Solid => area.draw(&PathElement::new(pixels, shape)),
-        Dash::Long => area.draw(&DashedPathElement::new(pixels, 10, 6, shape)),
-        Dash::Short => area.draw(&DashedPathElement::new(pixels, 4, 4, shape)),
+    // a wide line joins its segments with mitres, which at a sharp reversal (a phase jump, a
+    // noise spike) reach far beyond the vertex and out of the frame: such vertices end one
+    // path and start the next
+    let pieces = if style.width > 1 {
+        split_at_sharp_turns(&pixels)
+    } else {
+        vec![pixels.as_slice()]
+    };
+    for piece in pieces {
+        let piece = piece.to_vec();
+        match style.dash {
+            Dash::Solid => area.draw(&PathElement::new(piece, shape)),
+            Dash::Long => area.draw(&DashedPathElement::new(piece, 10, 6, shape)),
+            Dash::Short => area.draw(&DashedPathElement::new(piece, 4, 4, shape)),
+        }
+        .map_err(draw_err)?;
     }
-    .map_err(draw_err)
+    Ok(())
 }
 
 /// Legend entries laid out in rows across the panel width; returns (row, x offset) per entry.

@@ -68,3 +68,13 @@ fn decimation_keeps_the_envelope() {
     let min = d.iter().map(|p| p.1).fold(f64::MAX, f64::min);
     assert_eq!((min, max), (-0.9999, 0.9998));
 }
+
+#[test]
+fn wide_paths_are_cut_at_sharp_turns() {
+    // a spike: up, straight down, then on to the right
+    let spike = [(0, 10), (10, 10), (11, 0), (12, 10), (20, 10)];
+    let pieces = split_at_sharp_turns(&spike);
+    assert_eq!(pieces, [&spike[0..3], &spike[2..5]]);
+    let smooth = [(0, 0), (10, 1), (20, 3), (30, 6)];
+    assert_eq!(split_at_sharp_turns(&smooth), [&smooth[..]]);
+}

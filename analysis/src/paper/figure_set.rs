@@ -1,8 +1,9 @@
 //! The figures of `avc paper`: file stems, captions, and what each one shows ([`FIGURES`]).
 //!
-//! Time figures show a window where the controllers differ (the first pulse edge, the whole
-//! chirp, the overload around the first mode); each scenario's runs hold every controller, a
-//! figure picks the ones of the paper's figure.
+//! Time figures show each event and what follows it (the first pulse with both edges and the
+//! ringing after them, the whole chirp, the whole saturation event); each scenario's runs hold
+//! every controller, a figure picks the ones of the paper's figure. Every voltage is in volts at
+//! the actuator (the amplifier's output), Fig. 3's plant FRF included.
 
 use super::error::PaperError;
 use super::model_figures::{
@@ -10,6 +11,7 @@ use super::model_figures::{
 };
 use super::outcome::ScenarioOutcome;
 use super::stages::{Designed, IdentifiedModel};
+use crate::experiments::ControllerKind::{self, Lqg, Mpc, MpcDrc, MpcPaper, Open, Pid};
 use crate::experiments::Scenario;
 use crate::figures::{Figure, FigureError};
 use crate::report::{
@@ -25,6 +27,9 @@ pub struct Study<'a> {
     pub dist: &'a IdentifiedModel,
     pub designed: &'a Designed,
     pub outcomes: &'a [ScenarioOutcome],
+    /// Actuator volts per DAQ volt: the plant FRF is drawn per volt at the actuator, the unit
+    /// of every voltage of the report.
+    pub amplifier_gain: f64,
 }
 
 /// One figure: its file stem (PNG and SVG) and title.
@@ -39,7 +44,7 @@ const fn spec(stem: &'static str, title: &'static str) -> FigureSpec {
 }
 
 /// Every figure, in the paper's order.
-pub const FIGURES: [FigureSpec; 19] = [
+pub const FIGURES: [FigureSpec; 20] = [
     spec(
         "fig03_plant_frf",
         "Fig. 3: plant FRF, measured vs identified (6 states)",
@@ -66,7 +71,7 @@ pub const FIGURES: [FigureSpec; 19] = [
     ),
     spec(
         "fig06_pulse_response",
-        "Fig. 6: pulse response at the tip (first pulse edge)",
+        "Fig. 6: pulse response at the tip (first pulse: rising edge 0.5 s, falling edge 3 s)",
     ),
     spec("fig07_pulse_efforts", "Fig. 7: control efforts, pulse"),
     spec(
@@ -77,7 +82,11 @@ pub const FIGURES: [FigureSpec; 19] = [
     spec("fig10_chirp_efforts", "Fig. 10: control efforts, chirp"),
     spec(
         "fig11_chirp_estimation_error",
-        "Fig. 11: RLS disturbance estimate d_hat vs d, chirp",
+        "Fig. 11: observer output estimation error y - C x_hat, chirp",
+    ),
+    spec(
+        "fig11b_chirp_disturbance_estimate",
+        "Fig. 11b: RLS disturbance estimate d_hat vs d, chirp",
     ),
     spec(
         "fig12_closed_loop_frf",
@@ -85,7 +94,7 @@ pub const FIGURES: [FigureSpec; 19] = [
     ),
     spec(
         "fig13_closed_loop_coherence",
-        "Fig. 13: coherence of the closed-loop FRF estimates",
+        "Fig. 13: coherence of the closed-loop FRF estimates (random 0-800 Hz)",
     ),
     spec(
         "fig14_controller_frf",
@@ -93,7 +102,7 @@ pub const FIGURES: [FigureSpec; 19] = [
     ),
     spec(
         "fig15_saturation_response",
-        "Fig. 15: saturation event (chirp 6-25 Hz, 2x the cancelling force)",
+        "Fig. 15: saturation event, the whole 10 s (chirp 6-25 Hz, 2x the cancelling force)",
     ),
     spec(
         "fig16_saturation_efforts",
@@ -109,6 +118,8 @@ pub const FIGURES: [FigureSpec; 19] = [
     ),
 ];
 
+/// The band of Fig. 13's zoom: the paper's 14–18 Hz subplot around the first mode, Hz.
+pub const COHERENCE_ZOOM_HZ: (f64, f64) = (14.0, 18.0);
 /// Upper end of the random scenario's band: the FRF figures stop there, Hz.
 pub const RANDOM_FMAX_HZ: f64 = 800.0;
 
@@ -127,32 +138,71 @@ fn build(study: &Study, f: &FigureSpec) -> Result<Figure, FigureError> {
     let pw = Some(PULSE_WINDOW);
     let sw = Some(SATURATION_WINDOW);
     match f.stem {
-        "fig03_plant_frf" => model_frf_figure(t, study.plant),
-        "fig04_disturbance_frf" => model_frf_figure(t, study.dist),
+        "fig03_plant_frf" => model_frf_figure(t, study.plant, study.amplifier_gain),
+        "fig04_disturbance_frf" => model_frf_figure(t, study.dist, study.amplifier_gain),
         "fig05_disturbance_coherence" => measurement_coherence_figure(t, study.dist),
         "order_plant_singular_values" => order_figure(t, study.plant),
         "order_disturbance_singular_values" => order_figure(t, study.dist),
         "poles_mpc_vs_lqr" => pole_figure(t, study.designed),
-        "fig06_pulse_response" => response_figure(t, &pulse()?.set, &["open", "mpc", "pid"], pw),
-        "fig07_pulse_efforts" => efforts_figure(t, &pulse()?.set, &["mpc", "pid"], pw),
-        "fig08_pulse_observer_error" => observer_error_figure(t, &pulse()?.set, &["mpc"], pw),
-        "pulse_observer_error_all" => {
-            observer_error_figure(t, &pulse()?.set, &["mpc", "mpc-drc", "lqg"], pw)
+        "fig06_pulse_response" => response_figure(
+            t,
+            &pulse()?.set,
+            &ControllerKind::names(&[Open, Mpc, Pid]),
+            pw,
+        ),
+        "fig07_pulse_efforts" => {
+            efforts_figure(t, &pulse()?.set, &ControllerKind::names(&[Mpc, Pid]), pw)
         }
-        "fig09_chirp_response" => {
-            response_figure(t, &chirp()?.set, &["open", "pid", "mpc", "mpc-drc"], None)
+        "fig08_pulse_observer_error" => {
+            observer_error_figure(t, &pulse()?.set, &ControllerKind::names(&[Mpc]), pw)
         }
-        "fig10_chirp_efforts" => efforts_figure(t, &chirp()?.set, &["pid", "mpc", "mpc-drc"], None),
-        "fig11_chirp_estimation_error" => {
-            estimation_error_figure(t, &chirp()?.set, &["mpc-drc"], None)
+        "pulse_observer_error_all" => observer_error_figure(
+            t,
+            &pulse()?.set,
+            &ControllerKind::names(&[Mpc, MpcDrc, Lqg]),
+            pw,
+        ),
+        "fig09_chirp_response" => response_figure(
+            t,
+            &chirp()?.set,
+            &ControllerKind::names(&[Open, Pid, Mpc, MpcDrc]),
+            None,
+        ),
+        "fig10_chirp_efforts" => efforts_figure(
+            t,
+            &chirp()?.set,
+            &ControllerKind::names(&[Pid, Mpc, MpcDrc]),
+            None,
+        ),
+        "fig11_chirp_estimation_error" => observer_error_figure(
+            t,
+            &chirp()?.set,
+            &ControllerKind::names(&[Mpc, MpcDrc]),
+            None,
+        ),
+        "fig11b_chirp_disturbance_estimate" => {
+            estimation_error_figure(t, &chirp()?.set, &ControllerKind::names(&[MpcDrc]), None)
         }
         "fig12_closed_loop_frf" => {
             let o = random()?;
-            closed_loop_frf_figure(t, &o.set, &o.closed, &ALL_CONTROLLERS, RANDOM_FMAX_HZ)
+            closed_loop_frf_figure(
+                t,
+                &o.set,
+                &o.closed,
+                &ControllerKind::names(&FREQUENCY_FIGURE_CONTROLLERS),
+                RANDOM_FMAX_HZ,
+            )
         }
         "fig13_closed_loop_coherence" => {
             let o = random()?;
-            closed_loop_coherence_figure(t, &o.set, &o.closed, &ALL_CONTROLLERS, RANDOM_FMAX_HZ)
+            closed_loop_coherence_figure(
+                t,
+                &o.set,
+                &o.closed,
+                &ControllerKind::names(&FREQUENCY_FIGURE_CONTROLLERS),
+                RANDOM_FMAX_HZ,
+                Some(COHERENCE_ZOOM_HZ),
+            )
         }
         "fig14_controller_frf" => {
             let o = random()?;
@@ -160,27 +210,36 @@ fn build(study: &Study, f: &FigureSpec) -> Result<Figure, FigureError> {
                 t,
                 &o.set,
                 &o.controller,
-                &ALL_CONTROLLERS[1..],
+                &ControllerKind::names(&FREQUENCY_FIGURE_CONTROLLERS[1..]),
                 RANDOM_FMAX_HZ,
             )
         }
-        "fig15_saturation_response" => {
-            response_figure(t, &sat()?.set, &["open", "lqg", "mpc", "mpc-paper"], sw)
-        }
-        "fig16_saturation_efforts" => {
-            efforts_figure(t, &sat()?.set, &["lqg", "mpc", "mpc-paper"], sw)
-        }
-        "fig16b_saturation_commands" => {
-            commands_figure(t, &sat()?.set, &["lqg", "mpc", "mpc-paper"], sw)
-        }
+        "fig15_saturation_response" => response_figure(
+            t,
+            &sat()?.set,
+            &ControllerKind::names(&[Open, Lqg, Mpc, MpcPaper]),
+            sw,
+        ),
+        "fig16_saturation_efforts" => efforts_figure(
+            t,
+            &sat()?.set,
+            &ControllerKind::names(&[Lqg, Mpc, MpcPaper]),
+            sw,
+        ),
+        "fig16b_saturation_commands" => commands_figure(
+            t,
+            &sat()?.set,
+            &ControllerKind::names(&[Lqg, Mpc, MpcPaper]),
+            sw,
+        ),
         other => Err(FigureError::BadParameter(format!(
             "unknown figure `{other}`"
         ))),
     }
 }
 
-/// The controllers in the paper's order.
-const ALL_CONTROLLERS: [&str; 5] = ["open", "mpc", "mpc-drc", "pid", "lqg"];
+/// The controllers of the paper's frequency figures, in its order.
+const FREQUENCY_FIGURE_CONTROLLERS: [ControllerKind; 5] = [Open, Mpc, MpcDrc, Pid, Lqg];
 
 /// Draw and write every figure of [`FIGURES`] into `out`, appending the files to `files`.
 pub fn write_all(

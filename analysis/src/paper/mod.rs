@@ -10,9 +10,9 @@
 //!   computed comparisons, and `timing.json` (wall clock, the only non-deterministic output).
 //!
 //! [`run_paper`] reports progress through a callback `(stage, done, total)`; it writes every
-//! file through [`avc_ident::fsio::write_atomic`]. Everything but `timing.json` (and the
-//! timing section of `summary.md`) is the same, byte for byte, on every run: fixed seeds, no
-//! timestamps, ordered collections only.
+//! file through [`avc_ident::fsio::write_atomic`]. Everything but `timing.json` is the same,
+//! byte for byte, on every run: fixed seeds, no timestamps, ordered collections only (so
+//! `timing.json` is the one file of `reports/paper/` git ignores).
 
 mod error;
 pub mod figure_set;
@@ -21,9 +21,7 @@ mod outcome;
 pub mod stages;
 pub mod summary;
 
-use crate::evaluate::{
-    closed_loop_frfs, controller_frfs, evaluate_runs, welch_plan, AnalyzeSettings,
-};
+use crate::evaluate::{controller_frfs, evaluate, AnalyzeSettings};
 use crate::experiments::{
     run_scenario, BaselineSettings, ControllerKind, ExperimentContext, Scenario,
 };
@@ -119,18 +117,15 @@ fn run_one(
         source,
     };
     let settings = analyze_settings(ctx, scenario);
-    let results = evaluate_runs(&set, &settings).map_err(eval)?;
-    let shortest = set.runs.iter().map(|(_, r)| r.len()).min().unwrap_or(0);
-    let plan = welch_plan(shortest, &settings).map_err(eval)?;
-    let closed = closed_loop_frfs(&set, &plan).map_err(eval)?;
-    let controller = controller_frfs(&set, &plan).map_err(eval)?;
+    let evaluation = evaluate(&set, &settings).map_err(eval)?;
+    let controller = controller_frfs(&set, &evaluation.plan).map_err(eval)?;
     progress(name, kinds.len() + 1, kinds.len() + 1);
     clock.lap(name);
     Ok(ScenarioOutcome {
         scenario,
         set,
-        results,
-        closed,
+        results: evaluation.results,
+        closed: evaluation.closed,
         controller,
     })
 }
@@ -190,6 +185,7 @@ pub fn run_paper(
             dist: &dist,
             designed: &designed,
             outcomes: &outcomes,
+            amplifier_gain: measured.config.amplifier.gain,
         };
         figure_set::write_all(&study, out, &mut files, progress)?;
         clock.lap("figures");
@@ -197,7 +193,7 @@ pub fn run_paper(
 
     progress("summary", 0, 1);
     let summary = summary::Summary::new(&measured, &plant, &dist, &designed, &ctx, &outcomes)?;
-    files.extend(summary::write(&summary, &clock.timing, out)?);
+    files.extend(summary::write(&summary, out)?);
     progress("summary", 1, 1);
     clock.lap("summary");
     let timing = clock.timing;

@@ -6,10 +6,12 @@ use crate::figures::{
     coherence_figure, frf_figure, pole_map_figure, singular_value_figure, Curve, Dash, Figure,
     FigureError, FrfCurve, FrfPanel, PoleSet, Scale, Style,
 };
+use crate::rig::truth::SHAKER;
 use num_complex::Complex64;
 
-/// Magnitude axis label of the `ldv` FRFs: the piezo inputs are DAQ volts, the shaker newtons.
-const LDV_DB: &str = "Magnitude (dB re 1 m/s per V or N)";
+/// Magnitude axis label of the `ldv` FRFs: the piezo inputs in volts at the actuator (the
+/// amplifier's output, the unit of every voltage of the report), the shaker in newtons.
+const LDV_DB: &str = "Magnitude (dB re 1 m/s per V at the actuator, or per N)";
 
 /// Measured data: a wide light grey line under the model.
 const MEASURED: Style = Style {
@@ -28,23 +30,40 @@ const MODEL: Style = Style {
 /// One response per input along the frequency grid.
 type Columns = Vec<Vec<Complex64>>;
 
-/// The measured and the identified response of every input of `m` on the measured grid.
-fn measured_and_model(m: &IdentifiedModel) -> Result<(Columns, Columns), FigureError> {
+/// The measured and the identified response of every input of `m` on the measured grid, the
+/// actuator inputs (all but the shaker) per volt at the actuator: the identification's DAQ volts
+/// divided by `amplifier_gain`.
+fn measured_and_model(
+    m: &IdentifiedModel,
+    amplifier_gain: f64,
+) -> Result<(Columns, Columns), FigureError> {
     let f = m.frf.freqs_hz();
     let model = m
         .model
         .freqresp(f)
         .map_err(|e| FigureError::BadParameter(format!("{}: {e}", m.spec.which)))?;
-    let column = |h: &[faer::Mat<Complex64>], j: usize| h.iter().map(|h| h[(0, j)]).collect();
+    let scale = |j: usize| {
+        if m.frf.inputs()[j] == SHAKER {
+            1.0
+        } else {
+            1.0 / amplifier_gain
+        }
+    };
+    let column =
+        |h: &[faer::Mat<Complex64>], j: usize| h.iter().map(|h| h[(0, j)] * scale(j)).collect();
     let measured = (0..m.frf.ninputs()).map(|j| column(m.frf.h(), j)).collect();
     let fitted = (0..m.frf.ninputs()).map(|j| column(&model, j)).collect();
     Ok((measured, fitted))
 }
 
 /// Measured vs identified FRF, one column per input (Fig. 3 for the plant, Fig. 4 for the
-/// disturbance path).
-pub fn model_frf_figure(title: &str, m: &IdentifiedModel) -> Result<Figure, FigureError> {
-    let (measured, fitted) = measured_and_model(m)?;
+/// disturbance path), actuator inputs per volt at the actuator ([`measured_and_model`]).
+pub fn model_frf_figure(
+    title: &str,
+    m: &IdentifiedModel,
+    amplifier_gain: f64,
+) -> Result<Figure, FigureError> {
+    let (measured, fitted) = measured_and_model(m, amplifier_gain)?;
     let f = m.frf.freqs_hz();
     let titles: Vec<String> = m
         .frf

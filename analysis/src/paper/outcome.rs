@@ -10,9 +10,9 @@ pub struct ScenarioOutcome {
     pub scenario: Scenario,
     pub set: RunSet,
     pub results: Results,
-    /// Closed-loop FRF disturbance -> output per run ([`closed_loop_frfs`]).
+    /// Closed-loop FRF disturbance -> output per run ([`crate::evaluate::evaluate`] computed it).
     pub closed: Vec<(String, FrfEstimate)>,
-    /// Controller FRF output -> actuators per run but `open` ([`controller_frfs`]).
+    /// Controller FRF output -> actuators per run but `open` ([`crate::evaluate::controller_frfs`]).
     pub controller: Vec<(String, FrfEstimate)>,
 }
 

@@ -16,7 +16,7 @@
 //!    squared); one deliberate departure, the observer's measurement weight `rf = 2` instead of
 //!    2e-4 (a slower Kalman predictor): with the paper's `rf` the loop on the 10-mode truth is
 //!    unstable through spillover into the 416 Hz mode, which the 0–250 Hz plant FRF cannot
-//!    identify (stable with 3 truth modes, unstable from 4 on; `analysis/tests/experiments.rs`);
+//!    identify (stable with 3 truth modes, unstable from 4 on; `analysis/tests/analysis/experiments.rs`);
 //!    and the internal model of the lowest oscillatory mode of the identified S ([`first_oscillatory_mode`]; the
 //!    paper's `osc103.86`, 16.53 Hz, is the first mode of its own S).
 
@@ -28,12 +28,10 @@ use avc_control::design::{DesignConfig, DesignError, RepetitiveDesign};
 use avc_control::internal_model::{generator_modes, InternalModelError};
 use avc_ident::discretize::expm;
 use avc_ident::frf::{Frf, FrfError};
+use avc_ident::identify::{IdentifyError, Target};
 use avc_ident::lti::{Domain, LtiError, StateSpace};
-use avc_ident::subspace::fit::{fit_report, FitReport};
-use avc_ident::subspace::{
-    identify_continuous, ContinuousOptions, Feedthrough, FrfData, Identified, Options, Order,
-    Stability, SubspaceError,
-};
+use avc_ident::subspace::fit::FitReport;
+use avc_ident::subspace::{Feedthrough, Identified, Options, Order, Stability};
 use faer::Mat;
 
 /// Why a stage failed.
@@ -51,7 +49,7 @@ pub enum StageError {
     Identify {
         which: &'static str,
         #[source]
-        source: SubspaceError,
+        source: IdentifyError,
     },
     #[error("{which}: model: {source}")]
     Model {
@@ -138,33 +136,21 @@ pub fn identify(frf: &Frf, spec: IdentSpec) -> Result<IdentifiedModel, StageErro
     let frf = frf
         .band(spec.fmin_hz, spec.fmax_hz)
         .map_err(|source| StageError::Band { which, source })?;
-    let data = FrfData {
-        freqs_hz: frf.freqs_hz(),
-        g: frf.h(),
-        weights: None,
+    let options = Options {
+        order: Order::Fixed(spec.order),
+        q: None,
+        feedthrough: Feedthrough::Zero,
+        stability: Stability::Reflect,
     };
-    let opts = ContinuousOptions {
-        common: Options {
-            order: Order::Fixed(spec.order),
-            q: None,
-            feedthrough: Feedthrough::Zero,
-            stability: Stability::Reflect,
-        },
-        alpha: None,
-    };
-    let id = identify_continuous(&data, &opts)
-        .map_err(|source| StageError::Identify { which, source })?;
-    let model_err = |source| StageError::Model { which, source };
-    let (model, _) = id
-        .named_modal(frf.inputs().to_vec(), frf.outputs().to_vec())
-        .map_err(model_err)?;
-    let fit = fit_report(&model, frf.freqs_hz(), frf.h()).map_err(model_err)?;
+    let found =
+        avc_ident::identify::identify(&frf, Target::Continuous { alpha: None }, &options, None)
+            .map_err(|source| StageError::Identify { which, source })?;
     Ok(IdentifiedModel {
         spec,
         frf,
-        id,
-        model,
-        fit,
+        id: found.id,
+        model: found.model,
+        fit: found.fit,
     })
 }
 

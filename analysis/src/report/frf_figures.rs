@@ -3,8 +3,8 @@
 
 use super::traces::{controller_label, controller_style, mark_coincident, selected, COINCIDENT_DB};
 use crate::figures::{
-    coherence_figure, frf_figure, Curve, Dash, Figure, FigureError, FrfCurve, FrfPanel, Scale,
-    Style,
+    coherence_figure, frf_figure, xy_figure, Curve, Dash, Figure, FigureError, FrfCurve, FrfPanel,
+    Scale, Style, XyPanel,
 };
 use crate::runs::RunSet;
 use avc_ident::spectral::FrfEstimate;
@@ -81,7 +81,7 @@ impl Responses {
                 .map(|h| h.iter().map(|v| 20.0 * v.norm().log10()).collect())
                 .collect();
         let db: Vec<&[f64]> = db.iter().map(Vec::as_slice).collect();
-        mark_coincident(&mut r.labels, &db, COINCIDENT_DB);
+        mark_coincident(&mut r.labels, &mut r.styles, &db, COINCIDENT_DB);
         r
     }
 
@@ -123,27 +123,87 @@ pub fn closed_loop_frf_figure(
     )
 }
 
-/// Coherence of the closed-loop FRF estimates (paper Fig. 13).
+/// Coherence of the closed-loop FRF estimates (paper Fig. 13) on a logarithmic frequency axis;
+/// with `zoom_hz`, a second panel shows that band on a linear axis (the paper's 14–18 Hz
+/// subplot around the first mode).
 pub fn closed_loop_coherence_figure(
     title: &str,
     set: &RunSet,
     closed: &[(String, FrfEstimate)],
     controllers: &[&str],
     fmax_hz: f64,
+    zoom_hz: Option<(f64, f64)>,
 ) -> Result<Figure, FigureError> {
     let r = Responses::collect(set, closed, controllers, 0, fmax_hz, 0.0);
     let curves: Vec<Curve> = (0..r.labels.len())
         .map(|i| Curve {
             name: &r.labels[i],
             style: Style {
-                width: 1,
+                width: r.styles[i].width.min(2),
                 ..r.styles[i]
             },
             x: &r.freqs[i],
             y: &r.coh[i],
         })
         .collect();
-    coherence_figure(title, &curves, Scale::Log)
+    let Some((z0, z1)) = zoom_hz else {
+        return coherence_figure(title, &curves, Scale::Log);
+    };
+    let zoomed: Vec<(Vec<f64>, Vec<f64>)> = curves
+        .iter()
+        .map(|c| {
+            c.x.iter()
+                .zip(c.y)
+                .filter(|(f, _)| (z0..=z1).contains(*f))
+                .map(|(f, g)| (*f, *g))
+                .unzip()
+        })
+        .collect();
+    let zoom_curves: Vec<Curve> = curves
+        .iter()
+        .zip(&zoomed)
+        .map(|(c, (x, y))| Curve {
+            x,
+            y,
+            style: Style {
+                width: 2,
+                ..c.style
+            },
+            ..*c
+        })
+        .collect();
+    let full_title = format!(
+        "(a) {:.0}–{fmax_hz:.0} Hz",
+        r.freqs
+            .first()
+            .and_then(|f| f.first())
+            .copied()
+            .unwrap_or(FMIN_HZ)
+    );
+    let zoom_title = format!("(b) zoom {z0}–{z1} Hz (around the first mode)");
+    xy_figure(
+        title,
+        &[
+            XyPanel {
+                title: Some(&full_title),
+                xlabel: "Frequency (Hz)",
+                xscale: Scale::Log,
+                ylabel: "Coherence (-)",
+                yscale: Scale::Linear,
+                curves,
+                vlines: vec![z0, z1],
+            },
+            XyPanel {
+                title: Some(&zoom_title),
+                xlabel: "Frequency (Hz)",
+                xscale: Scale::Linear,
+                ylabel: "Coherence (-)",
+                yscale: Scale::Linear,
+                curves: zoom_curves,
+                vlines: Vec::new(),
+            },
+        ],
+    )
 }
 
 /// Lines of a controller FRF drawn only where the coherence output -> actuator reaches this
@@ -189,7 +249,7 @@ pub fn controller_frf_figure(
         })
         .collect();
     let ylabel = if m.output == "ldv" {
-        "Magnitude (dB re 1 V per m/s)"
+        "Magnitude (dB re 1 V at the actuator per m/s)"
     } else {
         "Magnitude (dB)"
     };

@@ -135,7 +135,7 @@ pub fn write_report(
     ));
     figs.push((
         "closed_loop_coherence",
-        closed_loop_coherence_figure(&title("coherence"), set, &closed, &names, fmax_hz),
+        closed_loop_coherence_figure(&title("coherence"), set, &closed, &names, fmax_hz, None),
     ));
     if !controlled.is_empty() {
         let ctl = controller_frfs(set, &plan)?;

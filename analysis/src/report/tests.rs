@@ -1,6 +1,7 @@
 use super::traces::mark_coincident;
 use super::windows::sweep_of;
 use super::*;
+use crate::figures::{Dash, Style};
 use crate::runs::Manifest;
 use avc_ident::record::TimeRecord;
 
@@ -10,8 +11,11 @@ fn coincident_curves_are_named_in_the_legend() {
     let b = [0.0, 1.001, -1.0];
     let c = [0.0, 0.5, -1.0];
     let mut labels = vec!["MPC".to_string(), "MPC+DRC".into(), "PID".into()];
-    mark_coincident(&mut labels, &[&a, &b, &c], 0.005);
-    assert_eq!(labels, ["MPC", "MPC+DRC (= MPC here)", "PID"]);
+    let mut styles = vec![Style::nth(0), Style::nth(0), Style::nth(3)];
+    mark_coincident(&mut labels, &mut styles, &[&a, &b, &c], 0.005);
+    assert_eq!(labels, ["MPC", "MPC+DRC (dashed, on MPC)", "PID"]);
+    assert_eq!(styles[1].dash, Dash::Long);
+    assert_eq!((styles[0], styles[2]), (Style::nth(0), Style::nth(3)));
 }
 
 #[test]

@@ -1,32 +1,26 @@
 //! The curves of a run set: which runs, their legend labels and fixed styles, the samples of a
 //! channel inside a time window, and curves that coincide named in the legend.
 
-use crate::figures::{Curve, Style};
+use crate::experiments::ControllerKind;
+use crate::figures::{Curve, Dash, Style};
 use crate::runs::RunSet;
 use avc_ident::record::TimeRecord;
 
 /// The name of a controller in legends: `open loop`, `MPC`, `MPC+DRC`, `PID`, `LQG (clipped)`,
 /// `MPC (paper's saturation handling)`, or the run name.
 pub fn controller_label(name: &str) -> String {
-    match name {
-        "open" => "open loop".into(),
-        "mpc" => "MPC".into(),
-        "mpc-drc" => "MPC+DRC".into(),
-        "pid" => "PID".into(),
-        "lqg" => "LQG (clipped)".into(),
-        "mpc-paper" => "MPC (paper's saturation handling)".into(),
-        other => other.into(),
-    }
+    name.parse::<ControllerKind>()
+        .map_or_else(|_| name.to_string(), |k| k.label().to_string())
 }
 
 /// The fixed style of a controller: the palette entry of its place in
 /// `open, mpc, mpc-drc, pid, lqg, mpc-paper`, other names after these (`position` in the run set).
 pub fn controller_style(name: &str, position: usize) -> Style {
-    let known = ["open", "mpc", "mpc-drc", "pid", "lqg", "mpc-paper"];
+    let known = ControllerKind::ALL;
     Style::nth(
         known
             .iter()
-            .position(|k| *k == name)
+            .position(|k| k.name() == name)
             .unwrap_or(known.len() + position),
     )
 }
@@ -37,7 +31,7 @@ pub(super) fn unit_label(channel: &str, what: &str) -> String {
     match channel {
         "ldv" => format!("{what} ldv (m/s)"),
         "shaker" => format!("{what} shaker (N)"),
-        c if c.starts_with("piezo") => format!("{what} {c} (V)"),
+        c if c.starts_with("piezo") => format!("{what} {c} (V at the actuator)"),
         c => format!("{what} {c}"),
     }
 }
@@ -78,11 +72,18 @@ pub const COINCIDENT_FRACTION: f64 = 0.005;
 /// See [`COINCIDENT_FRACTION`], dB.
 pub const COINCIDENT_DB: f64 = 0.5;
 
-/// Name in the legend the curves hidden under a later one: curve `j` whose samples all lie
-/// within `tol` of an earlier curve `i` (same length, finite samples compared) gets
-/// ` (= <label i> here)`, so that a reader knows the earlier curve lies underneath (e.g. the MPC
-/// and the MPC with the paper's saturation handling, identical in the linear range).
-pub(super) fn mark_coincident(labels: &mut [String], values: &[&[f64]], tol: f64) {
+/// Tell coincident curves apart: curve `j` whose samples all lie within `tol` of an earlier
+/// curve `i` (same length, finite samples compared) is drawn on top of it in a dash pattern
+/// with gaps wide enough to show `i` through them (long dashes, or short ones over a
+/// long-dashed `i`, in `i`'s width), and its legend entry says so: ` (dashed, on <label i>)`
+/// (e.g. the MPC and the MPC+DRC, or the MPC with the paper's saturation handling, identical in
+/// the linear range).
+pub(super) fn mark_coincident(
+    labels: &mut [String],
+    styles: &mut [Style],
+    values: &[&[f64]],
+    tol: f64,
+) {
     let same = |a: &[f64], b: &[f64]| {
         a.len() == b.len()
             && a.iter()
@@ -93,7 +94,16 @@ pub(super) fn mark_coincident(labels: &mut [String], values: &[&[f64]], tol: f64
     for j in 1..values.len() {
         if let Some(i) = (0..j).find(|&i| same(values[i], values[j])) {
             let under = labels[i].clone();
-            labels[j].push_str(&format!(" (= {under} here)"));
+            labels[j].push_str(&format!(" (dashed, on {under})"));
+            styles[j] = Style {
+                dash: if styles[i].dash == Dash::Long {
+                    Dash::Short
+                } else {
+                    Dash::Long
+                },
+                width: styles[i].width.max(2),
+                ..styles[j]
+            };
         }
     }
 }
@@ -129,7 +139,12 @@ impl Traces {
             .flat_map(|y| y.iter())
             .filter(|v| v.is_finite())
             .fold(0.0_f64, |m, v| m.max(v.abs()));
-        mark_coincident(&mut t.labels, &ys, COINCIDENT_FRACTION * peak);
+        mark_coincident(
+            &mut t.labels,
+            &mut t.styles,
+            &ys,
+            COINCIDENT_FRACTION * peak,
+        );
         t
     }
 

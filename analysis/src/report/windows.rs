@@ -6,10 +6,12 @@ use crate::runs::RunSet;
 use crate::signals::Chirp;
 use avc_ident::record::TimeRecord;
 
-/// Window of the pulse figures: the first pulse edge (0.5 s) and the ringing after it, s.
-pub const PULSE_WINDOW: (f64, f64) = (0.3, 2.0);
-/// Window of the saturation figures: the overload around the first mode (16 Hz at 5.3 s), s.
-pub const SATURATION_WINDOW: (f64, f64) = (4.0, 7.0);
+/// Window of the pulse figures: the first pulse, its rising edge (0.5 s), its falling edge
+/// (3.0 s) and the ringing after both, s.
+pub const PULSE_WINDOW: (f64, f64) = (0.3, 5.0);
+/// Window of the saturation figures: the whole 10 s event (the chirp crosses the first mode,
+/// 16 Hz, at 5.3 s), s.
+pub const SATURATION_WINDOW: (f64, f64) = (0.0, 10.0);
 
 /// The scenario of `avc simulate` behind `set`: its manifest names one and states that
 /// scenario's band as `excitation_hz` (so a user's recorded runs that only share a name are not

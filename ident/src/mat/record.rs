@@ -10,7 +10,8 @@
 //! chosen time column.
 
 use super::{MatFile, MatValue};
-use crate::import::{channel_name, unique_names, RecordOptions};
+use crate::import::RecordOptions;
+use crate::names::{channel_name, unique_names};
 use crate::record::{TimeRecord, TIME_TOLERANCE};
 
 /// A real numeric vector (any orientation), or why not.

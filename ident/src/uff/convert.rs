@@ -5,7 +5,7 @@
 //! records: one function-type-1 record per channel, real ordinate, even abscissa `t0 + k / fs`.
 //!
 //! Channel names come from the response (output, channel) and reference (input) DOF, see
-//! [`Dof::channel_name`], made valid workbench names by [`crate::import::channel_name`]
+//! [`Dof::channel_name`], made valid workbench names by [`crate::names::channel_name`]
 //! (`Mic 01` -> `Mic_01`, `1+Z` -> `1Z`). The writer keeps the exact names and the exact abscissa
 //! start and step (which record 7 rounds to six digits) in ID line 5 as
 //! `avc: y=<output> u=<input> x0=<start> dx=<step>`; the reader prefers that line when it agrees
@@ -13,7 +13,7 @@
 
 use super::{Abscissa, AxisInfo, Dof, FunctionType, Ordinate, Precision, Record58};
 use crate::frf::Frf;
-use crate::import::{channel_name, unique_names};
+use crate::names::{channel_name, unique_names};
 use crate::record::TimeRecord;
 use crate::table::fmt_f64;
 use faer::Mat;

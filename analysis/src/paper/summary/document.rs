@@ -47,13 +47,15 @@ impl Summary {
             .collect();
         let scenarios: Vec<ScenarioSummary> = outcomes.iter().map(scenario_summary).collect();
         let u_max = ctx.setup().u_max;
+        let design = design_summary(designed);
+        let claims = claims(&scenarios, &design, u_max);
         Ok(Summary {
-            format: "avc-paper-summary-1",
+            format: "avc-paper-summary-2",
             identification: vec![ident_summary(plant, &truth), ident_summary(dist, &truth)],
             truth_modes: truth,
-            design: design_summary(designed),
+            design,
             baselines: baseline_summary(ctx)?,
-            claims: claims(&scenarios, u_max),
+            claims,
             scenarios,
             figures: FIGURES
                 .iter()

@@ -1,32 +1,38 @@
-//! `summary.md`: the numbers of [`Summary`] as tables, then the measured times.
+//! `summary.md`: the numbers of [`Summary`] as tables (no wall-clock number: those go to
+//! `timing.json` and the terminal, so the committed report stays the same on every machine).
 
 use super::document::Summary;
 use super::sections::{ScenarioSummary, NOMINAL_BAND_HZ};
-use super::timing::Timing;
 use crate::evaluate::{AWAY_BANDS_HZ, COHERENCE_REQUIRED};
+use crate::experiments::Scenario;
 use crate::paper::figure_set::FIGURES;
 use std::fmt::Write as _;
 
 impl Summary {
-    /// The markdown report: the same numbers as tables, then the measured times.
-    pub fn to_markdown(&self, timing: &Timing) -> String {
+    /// The markdown report: the same numbers as tables (byte-identical on rerun).
+    pub fn to_markdown(&self) -> String {
         let mut s = String::new();
         let w = &mut s;
         let _ = writeln!(w, "# avc paper: summary\n");
         let _ = writeln!(
             w,
             "Produced by `cargo run --release -- paper`. Every number below comes from the run; \
-             `summary.json` holds the same numbers (and is byte-identical on rerun).\n"
+             `summary.json` holds the same numbers; both are byte-identical on rerun (the wall \
+             times go to the terminal and `timing.json`, outside git).\n"
         );
         let _ = writeln!(w, "## The paper's claims\n");
-        let _ = writeln!(w, "| claim | reproduced | evidence |\n|---|---|---|");
+        let _ = writeln!(
+            w,
+            "| claim | reproduced | evidence | the paper's own setting, where this run departs from it |\n|---|---|---|---|"
+        );
         for c in &self.claims {
             let _ = writeln!(
                 w,
-                "| {} | **{}** | {} |",
+                "| {} | **{}** | {} | {} |",
                 cell(c.claim),
                 if c.reproduced { "yes" } else { "no" },
-                cell(&c.evidence)
+                cell(&c.evidence),
+                c.paper_setting.as_deref().map_or_else(|| "-".into(), cell)
             );
         }
         let _ = writeln!(w, "\n## Identification (virtual rig measurements)\n");
@@ -190,28 +196,8 @@ impl Summary {
             let _ = writeln!(w);
         }
         coherence_markdown(w, &self.scenarios);
-        let _ = writeln!(w, "## Wall time (this machine; not in summary.json)\n");
-        let _ = writeln!(w, "| stage | seconds |\n|---|---|");
-        for t in &timing.stages {
-            let _ = writeln!(w, "| {} | {:.2} |", t.stage, t.seconds);
-        }
-        let _ = writeln!(
-            w,
-            "\nMean wall time of one closed-loop step (truth-model update, noise and the \
-             controller's step), microseconds:\n"
-        );
-        let _ = writeln!(
-            w,
-            "| scenario | controller | steps | µs per step |\n|---|---|---|---|"
-        );
-        for t in &timing.loop_steps {
-            let _ = writeln!(
-                w,
-                "| {} | {} | {} | {:.2} |",
-                t.scenario, t.controller, t.steps, t.mean_us
-            );
-        }
-        let _ = writeln!(w, "\n## Figures\n");
+        worst_amplification_markdown(w, &self.scenarios);
+        let _ = writeln!(w, "## Figures\n");
         for f in FIGURES {
             let _ = writeln!(w, "- `{}.png` / `.svg`: {}", f.stem, f.title);
         }
@@ -219,10 +205,70 @@ impl Summary {
     }
 }
 
+/// The worst amplification of every controller in every scenario
+/// ([`super::sections::ControllerSummary::worst_amplification`]).
+fn worst_amplification_markdown(w: &mut String, scenarios: &[ScenarioSummary]) {
+    let _ = writeln!(
+        w,
+        "## Worst amplification (closed over open loop, within each scenario's excited band)\n\n\
+         The largest excess of the closed-loop FRF over the open loop's, dB, and the band (Hz) \
+         where the closed loop exceeds the open loop by more than 1 dB around it; `none` when \
+         it never does.\n"
+    );
+    let names: Vec<&str> = scenarios
+        .iter()
+        .flat_map(|s| s.controllers.iter().map(|c| c.controller.as_str()))
+        .filter(|c| *c != "open")
+        .fold(Vec::new(), |mut v, c| {
+            if !v.contains(&c) {
+                v.push(c);
+            }
+            v
+        });
+    let _ = writeln!(
+        w,
+        "| controller | {} |\n|---|{}",
+        scenarios
+            .iter()
+            .map(|s| s.scenario.as_str())
+            .collect::<Vec<_>>()
+            .join(" | "),
+        "---|".repeat(scenarios.len())
+    );
+    for name in names {
+        let cells: Vec<String> = scenarios
+            .iter()
+            .map(|s| {
+                s.controllers
+                    .iter()
+                    .find(|c| c.controller == name)
+                    .map_or_else(
+                        || "-".to_string(),
+                        |c| {
+                            c.worst_amplification.map_or_else(
+                                || "none".to_string(),
+                                |[a, b, db]| format!("{db:+.1} dB at {a:.1}–{b:.1} Hz"),
+                            )
+                        },
+                    )
+            })
+            .collect();
+        let _ = writeln!(w, "| {name} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(w);
+}
+
 /// A markdown table cell: `|` escaped.
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|")
+}
+
 /// The coherence table of the random scenario ([`ControllerSummary::coherence_away`]).
 fn coherence_markdown(w: &mut String, scenarios: &[ScenarioSummary]) {
-    let Some(random) = scenarios.iter().find(|s| s.scenario == "random") else {
+    let Some(random) = scenarios
+        .iter()
+        .find(|s| s.scenario == Scenario::Random.name())
+    else {
         return;
     };
     let _ = writeln!(
@@ -264,10 +310,6 @@ fn coherence_markdown(w: &mut String, scenarios: &[ScenarioSummary]) {
         let _ = writeln!(w, "| {} | {} |", c.controller, cells.join(" | "));
     }
     let _ = writeln!(w);
-}
-
-fn cell(s: &str) -> String {
-    s.replace('|', "\\|")
 }
 
 fn fmt2(x: f64) -> String {

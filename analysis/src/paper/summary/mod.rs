@@ -3,8 +3,8 @@
 //! [`Summary`] holds every number of the study that does not depend on the wall clock, each
 //! rounded to 7 significant digits ([`sig`]) so that the file reads well and is stable; it is
 //! written as pretty JSON in a fixed field order (`summary.json`, byte-identical on rerun).
-//! `summary.md` renders the same numbers as tables and appends the measured times; `timing.json`
-//! holds the times alone.
+//! `summary.md` renders the same numbers as tables; `timing.json` holds the wall times alone
+//! (not committed: `reports/paper/timing.json` is ignored by git, the CLI prints the times).
 //!
 //! **The paper's claims** ([`Claim`]) are each decided by a comparison of computed numbers, with
 //! the thresholds below; the evidence string shows the numbers compared:
@@ -22,7 +22,24 @@
 //! 5. the closed-loop FRF measurements are coherent away from resonances and anti-resonances
 //!    (paper Fig. 13): in the random scenario every controller's coherence exceeds
 //!    [`COHERENCE_REQUIRED`] on every line [`crate::evaluate::away_lines`] keeps in 1–800 Hz
-//!    ([`ControllerSummary::coherence_away`] has the numbers per band).
+//!    ([`ControllerSummary::coherence_away`] has the numbers per band);
+//! 6. MPC beats PID at the fundamental: a larger attenuation of mode 1 in the pulse test;
+//! 7. MPC beats PID at the higher frequencies: in the chirp test, the MPC's and the MPC+DRC's
+//!    FRF RMS ratio over [`UPPER_BAND_HZ`] is below the PID's;
+//! 8. the MPCs' efforts stay below [`CHIRP_EFFORT_V`] at the actuator in the chirp test;
+//! 9. the Laguerre parameterisation needs [`FEWER_VARIABLES_PCT`] % fewer decision variables
+//!    than the conventional `N m` moves;
+//! 10. the MPCs' closed-loop coherence is close to one (smallest >= [`CLOSE_TO_ONE`]) over
+//!     [`FIRST_MODE_ZOOM_HZ`] and the PID's is lower (Fig. 13's subplot);
+//! 11. the MPC acts at the first two modes: the two largest peaks of its controller FRF in the
+//!     nominal band lie within [`PEAK_AT_MODE`] of modes 1 and 2 (Fig. 14);
+//! 12. the MPCs attenuate beyond the plant model's band: FRF RMS ratio over
+//!     [`BEYOND_MODEL_BAND_HZ`] below 1 (random).
+//!
+//! Where this run departs from the paper's setting, a claim says what the paper's own setting
+//! gives ([`Claim::paper_setting`]): the saturation claim holds for the MPC with the rollout
+//! remedy, and the MPC with the paper's saturation handling (`mpc-paper`) is reported beside it.
+//! `summary.md` also states the worst amplification of every controller in every scenario.
 
 mod claims;
 mod document;
@@ -30,11 +47,15 @@ mod markdown;
 mod sections;
 mod timing;
 
-pub use claims::{claims, Claim, ATTENUATED_DB, NEARLY_UNDAMPED_DB};
+pub use claims::{
+    claims, Claim, ATTENUATED_DB, CHIRP_EFFORT_V, CLOSE_TO_ONE, FEWER_VARIABLES_PCT,
+    NEARLY_UNDAMPED_DB, PEAK_AT_MODE,
+};
 pub use document::Summary;
 pub use sections::{
     sig, BaselineSummary, ChannelFit, ControllerSummary, DesignSummary, IdentSummary, ModeDb,
-    ModeMatch, Pole, ScenarioSummary, TruthMode, NOMINAL_BAND_HZ, SPILLOVER_ABOVE_HZ, WORST_BANDS,
+    ModeMatch, Pole, ScenarioSummary, TruthMode, BEYOND_MODEL_BAND_HZ, FIRST_MODE_ZOOM_HZ,
+    NOMINAL_BAND_HZ, SPILLOVER_ABOVE_HZ, UPPER_BAND_HZ, WORST_BANDS,
 };
 pub use timing::{write_timing, LoopStepTime, StageTime, Timing};
 
@@ -43,10 +64,10 @@ use avc_ident::fsio::write_atomic;
 use std::path::{Path, PathBuf};
 
 /// Write `summary.json` and `summary.md` into `out`.
-pub fn write(summary: &Summary, timing: &Timing, out: &Path) -> Result<Vec<PathBuf>, PaperError> {
+pub fn write(summary: &Summary, out: &Path) -> Result<Vec<PathBuf>, PaperError> {
     let json = out.join("summary.json");
     let md = out.join("summary.md");
     write_atomic(&json, summary.to_json().as_bytes())?;
-    write_atomic(&md, summary.to_markdown(timing).as_bytes())?;
+    write_atomic(&md, summary.to_markdown().as_bytes())?;
     Ok(vec![json, md])
 }

@@ -6,6 +6,7 @@ use crate::experiments::{ExperimentContext, ExperimentError, Scenario};
 use crate::paper::outcome::ScenarioOutcome;
 use crate::paper::stages::{Designed, IdentifiedModel};
 use crate::runs::command_channel;
+use avc_ident::spectral::FrfEstimate;
 use avc_ident::subspace::fit::to_db;
 use serde::Serialize;
 
@@ -13,6 +14,18 @@ use serde::Serialize;
 pub const NOMINAL_BAND_HZ: (f64, f64) = (1.0, 250.0);
 /// Amplification bands kept per controller in the summary (the worst ones).
 pub const WORST_BANDS: usize = 5;
+/// The "higher frequencies" of the chirp comparison (paper: "the advantage of the repetitive
+/// MPC to the PID is revealed in the higher frequencies"): from above the first mode's basin to
+/// the end of the nominal band, Hz.
+pub const UPPER_BAND_HZ: (f64, f64) = (40.0, 250.0);
+/// Above the plant model's band: where "the nominal plant model is not valid", Hz.
+pub const BEYOND_MODEL_BAND_HZ: (f64, f64) = (250.0, 800.0);
+/// The band of the paper's coherence subplot (Fig. 13) around the first mode, Hz.
+pub const FIRST_MODE_ZOOM_HZ: (f64, f64) = (14.0, 18.0);
+/// Controller FRF lines below this coherence are not searched for peaks (as in Fig. 14).
+pub const CONTROLLER_PEAK_MIN_COHERENCE: f64 = 0.7;
+/// A second controller FRF peak lies at least this factor away from the first.
+pub const PEAK_SEPARATION: f64 = 1.3;
 /// Spillover is looked for above this frequency, Hz.
 pub const SPILLOVER_ABOVE_HZ: f64 = 400.0;
 
@@ -127,6 +140,23 @@ pub struct ControllerSummary {
     pub max_applied_v: f64,
     /// Largest commanded |u| over the actuators (before the amplifier), V.
     pub max_command_v: f64,
+    /// The FRF RMS ratio over [`UPPER_BAND_HZ`], when the scenario excites all of it.
+    pub upper_band_rms_ratio: Option<f64>,
+    /// The FRF RMS ratio over [`BEYOND_MODEL_BAND_HZ`], when the scenario excites all of it.
+    pub beyond_model_band_rms_ratio: Option<f64>,
+    /// The worst amplification over the excited band: `[start Hz, end Hz, worst dB]` of the
+    /// amplifying band that holds it; `None` when the closed loop never exceeds the open loop
+    /// by more than 1 dB.
+    pub worst_amplification: Option<[f64; 3]>,
+    /// Random scenario: smallest and median coherence of the closed-loop FRF over
+    /// [`FIRST_MODE_ZOOM_HZ`] (the paper's Fig. 13 subplot).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_mode_coherence: Option<[f64; 2]>,
+    /// Random scenario: the frequencies of the two largest peaks of the controller FRF (output
+    /// -> actuators, the norm over the actuators) in the nominal band, on lines with coherence
+    /// >= [`CONTROLLER_PEAK_MIN_COHERENCE`], the second at least [`PEAK_SEPARATION`] away.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub controller_peaks_hz: Vec<f64>,
     /// Number of bands where the closed loop exceeds the open loop by more than 1 dB.
     pub amplification_band_count: usize,
     /// The [`WORST_BANDS`] worst of them, `[start Hz, end Hz, worst dB]`, by frequency.
@@ -285,19 +315,28 @@ pub(super) fn controller_summary(o: &ScenarioOutcome, r: &RunResult) -> Controll
             .map(|(_, e)| &e.frf)
     };
     let (lo, hi) = o.results.judged_band_hz;
-    let excites_nominal = lo <= NOMINAL_BAND_HZ.0 && hi >= NOMINAL_BAND_HZ.1;
-    let nominal = match (frf("open"), frf(&r.controller)) {
-        (Some(open), Some(closed)) if r.controller != "open" && excites_nominal => band_rms_ratio(
-            open,
-            closed,
-            &m.output,
-            &m.disturbance,
-            NOMINAL_BAND_HZ.0,
-            NOMINAL_BAND_HZ.1,
-        )
-        .ok(),
+    let ratio_over = |band: (f64, f64)| match (frf("open"), frf(&r.controller)) {
+        (Some(open), Some(closed)) if r.controller != "open" && lo <= band.0 && hi >= band.1 => {
+            band_rms_ratio(open, closed, &m.output, &m.disturbance, band.0, band.1)
+                .ok()
+                .map(sig)
+        }
         _ => None,
     };
+    let nominal = ratio_over(NOMINAL_BAND_HZ);
+    let random = o.scenario == Scenario::Random;
+    let first_mode_coherence = o
+        .closed
+        .iter()
+        .find(|(c, _)| *c == r.controller)
+        .filter(|_| random)
+        .and_then(|(_, e)| coherence_in(e, FIRST_MODE_ZOOM_HZ));
+    let controller_peaks_hz = o
+        .controller
+        .iter()
+        .find(|(c, _)| *c == r.controller)
+        .filter(|_| random)
+        .map_or_else(Vec::new, |(_, e)| controller_peaks(e, NOMINAL_BAND_HZ));
     let v = r.versus_open.as_ref();
     let commands: Vec<String> = m.actuators.iter().map(|a| command_channel(a)).collect();
     let bands = v.map_or(&[][..], |v| &v.amplification_bands[..]);
@@ -318,7 +357,15 @@ pub(super) fn controller_summary(o: &ScenarioOutcome, r: &RunResult) -> Controll
         output_rms: sig(r.output_rms),
         rms_ratio: v.map(|v| sig(v.rms_ratio)),
         band_rms_ratio: v.map(|v| sig(v.band_rms_ratio)),
-        nominal_band_rms_ratio: nominal.map(sig),
+        nominal_band_rms_ratio: nominal,
+        upper_band_rms_ratio: ratio_over(UPPER_BAND_HZ),
+        beyond_model_band_rms_ratio: ratio_over(BEYOND_MODEL_BAND_HZ),
+        worst_amplification: bands
+            .iter()
+            .max_by(|a, b| a.worst_db.total_cmp(&b.worst_db))
+            .map(|b| [sig(b.start_hz), sig(b.end_hz), sig(b.worst_db)]),
+        first_mode_coherence,
+        controller_peaks_hz,
         attenuation: v.map_or_else(Vec::new, |v| {
             v.modes
                 .iter()
@@ -345,6 +392,54 @@ pub(super) fn controller_summary(o: &ScenarioOutcome, r: &RunResult) -> Controll
         spillover_worst_db: spill.iter().map(|b| b.worst_db).reduce(f64::max).map(sig),
         coherence_away: coherence_away_summary(o, r),
     }
+}
+
+/// Smallest and median coherence (first pair) of `est` over the lines in `band` (rounded).
+pub(super) fn coherence_in(est: &FrfEstimate, band: (f64, f64)) -> Option<[f64; 2]> {
+    let f = est.frf.freqs_hz();
+    let mut c: Vec<f64> = (0..f.len())
+        .filter(|&k| f[k] >= band.0 && f[k] <= band.1)
+        .map(|k| est.multiple_coherence[0][k])
+        .filter(|v| v.is_finite())
+        .collect();
+    c.sort_by(f64::total_cmp);
+    Some([sig(*c.first()?), sig(c[c.len() / 2])])
+}
+
+/// The two largest peaks of a controller FRF within `band` (field docs of
+/// [`ControllerSummary::controller_peaks_hz`]), rounded, by decreasing height.
+pub(super) fn controller_peaks(est: &FrfEstimate, band: (f64, f64)) -> Vec<f64> {
+    let f = est.frf.freqs_hz();
+    let lines: Vec<(f64, f64)> = (0..f.len())
+        .filter(|&k| {
+            f[k] >= band.0
+                && f[k] <= band.1
+                && est
+                    .multiple_coherence
+                    .iter()
+                    .all(|c| c[k] >= CONTROLLER_PEAK_MIN_COHERENCE)
+        })
+        .map(|k| {
+            let h = &est.frf.h()[k];
+            let norm = (0..h.nrows())
+                .map(|i| h[(i, 0)].norm_sqr())
+                .sum::<f64>()
+                .sqrt();
+            (f[k], norm)
+        })
+        .collect();
+    let largest = |keep: &dyn Fn(f64) -> bool| {
+        lines
+            .iter()
+            .filter(|(f, _)| keep(*f))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|p| p.0)
+    };
+    let Some(first) = largest(&|_| true) else {
+        return Vec::new();
+    };
+    let second = largest(&|f| f > first * PEAK_SEPARATION || f < first / PEAK_SEPARATION);
+    std::iter::once(first).chain(second).map(sig).collect()
 }
 
 /// The rounded [`RunResult::coherence_away`] of a random-scenario run (empty otherwise: the

@@ -1,0 +1,15 @@
+//! The end-to-end tests of the `avc` command line, one module per subcommand or subject, in
+//! one test binary; `common` holds what they share.
+
+mod analyze;
+#[path = "../common/mod.rs"]
+mod common;
+mod frf;
+mod identify;
+mod import;
+mod malformed_inputs;
+mod models;
+mod paper_current;
+mod report;
+mod rig;
+mod simulate;

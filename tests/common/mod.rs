@@ -1,0 +1,50 @@
+//! What the CLI tests share: running `avc`, scratch folders, and the check of a refusal (exit
+//! code 2, one line `avc: ...` on stderr naming the problem, no panic).
+#![allow(dead_code)] // each module uses a different part
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Run the `avc` binary with `args`.
+pub fn avc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_avc"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The repository root (datasets, reports).
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A fresh, empty folder `avc_<group>_<pid>_<name>` in the temporary directory.
+pub fn scratch(group: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("avc_{group}_{}_{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `path` as a `&str` argument.
+pub fn arg(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+/// The refusal of bad input: exit code 2, exactly one line on stderr starting with `avc: ` and
+/// containing each of `needles`, no panic. Returns stderr for further checks.
+pub fn assert_refused(out: &Output, needles: &[&str]) -> String {
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "exit code; stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "one line expected: {err}"
+    );
+    assert!(err.starts_with("avc: "), "`avc: ` expected: {err}");
+    for n in needles {
+        assert!(err.contains(n), "`{n}` missing in: {err}");
+    }
+    err
+}
