@@ -8,6 +8,7 @@
 //! - [`subspace`]: frequency-domain subspace identification (McKelvey, Akçay & Ljung 1996);
 //! - [`refine`]: maximum-likelihood (weighted nonlinear least squares) refinement of a continuous
 //!   model on an FRF, with the uncertainty of every mode; [`zeros`]: transmission zeros of a channel;
+//! - [`identify`]: its front door (FRF + wanted model -> the algorithm, the model, its fit);
 //! - [`record`]: the [`record::TimeRecord`] and its CSV file;
 //! - [`frf`]: the [`frf::Frf`] type and the FRF CSV file;
 //! - [`spectral`]: Welch cross-spectral matrices, H1/H2, coherence, their standard deviation
@@ -27,6 +28,7 @@ pub mod freqresp;
 pub mod frf;
 pub mod fsio;
 pub mod impact;
+pub mod identify;
 pub mod import;
 pub mod linalg;
 pub mod lpm;
@@ -34,6 +36,7 @@ pub mod lti;
 pub mod mat;
 pub mod modal;
 pub mod model_io;
+pub mod names;
 pub mod record;
 pub mod refine;
 pub mod spectral;
