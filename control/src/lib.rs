@@ -13,6 +13,8 @@
 //! - [`step_timing`]: the wall time of the MPC's online step (the figure `avc design` prints);
 //! - [`design_file`]: reading a design JSON back (rebuilt from its stored models, checked);
 //! - [`lqg`], [`pid`]: the baseline controllers of issue 7;
+//! - [`linear`]: every controller's unconstrained law as a discrete state-space `K(z)` and its
+//!   frequency response (closed-loop prediction);
 //! - [`check`]: the shared [`check::MatrixError`] for malformed matrix arguments;
 //! - [`controller`]: the real-time [`controller::Controller`] trait;
 //! - [`testing`]: the trait's contract as checks (shapes, reset, no allocation) for tests.
@@ -27,6 +29,7 @@ pub mod design_file;
 pub mod internal_model;
 pub mod kalman;
 pub mod laguerre;
+pub mod linear;
 pub mod lqg;
 pub mod modal_weights;
 pub mod mpc;

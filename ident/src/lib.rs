@@ -4,6 +4,7 @@
 //! - [`connect`]: series and block-diagonal interconnection of models;
 //! - [`discretize`]: ZOH (Van Loan) and Tustin discretisation, the matrix exponential;
 //! - [`modal`]: real modal (block-diagonal) form after Gawronski;
+//! - [`pole_residue`]: fast allocation-free evaluation of a model at many points;
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
 //! - [`subspace`]: frequency-domain subspace identification (McKelvey, Akçay & Ljung 1996);
 //! - [`refine`]: maximum-likelihood (weighted nonlinear least squares) refinement of a continuous
@@ -37,6 +38,7 @@ pub mod mat;
 pub mod modal;
 pub mod model_io;
 pub mod names;
+pub mod pole_residue;
 pub mod record;
 pub mod refine;
 pub mod spectral;
