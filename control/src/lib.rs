@@ -6,12 +6,15 @@
 //! - [`rls`]: the RLS disturbance estimator and feed-forward of the paper's section 2.6;
 //! - [`internal_model`]: Gamma(q^-1) from the disturbance generator and the augmented system (eq. 6);
 //! - [`laguerre`]: Wang's discrete Laguerre networks (eq. 13-15);
+//! - [`modal_weights`]: mode-dependent controller and observer weights (spectral projectors);
 //! - [`mpc`]: the repetitive Laguerre MPC: offline design, input constraints, online controller;
 //! - [`design`]: the complete design of `avc design` and its JSON;
 //! - [`design_config`]: reading the design settings TOML ([`design::DesignConfig::read`]);
 //! - [`step_timing`]: the wall time of the MPC's online step (the figure `avc design` prints);
 //! - [`design_file`]: reading a design JSON back (rebuilt from its stored models, checked);
 //! - [`lqg`], [`pid`]: the baseline controllers of issue 7;
+//! - [`linear`]: every controller's unconstrained law as a discrete state-space `K(z)` and its
+//!   frequency response (closed-loop prediction);
 //! - [`check`]: the shared [`check::MatrixError`] for malformed matrix arguments;
 //! - [`controller`]: the real-time [`controller::Controller`] trait;
 //! - [`testing`]: the trait's contract as checks (shapes, reset, no allocation) for tests.
@@ -26,7 +29,9 @@ pub mod design_file;
 pub mod internal_model;
 pub mod kalman;
 pub mod laguerre;
+pub mod linear;
 pub mod lqg;
+pub mod modal_weights;
 pub mod mpc;
 pub mod pid;
 pub mod qp;

@@ -1,8 +1,10 @@
 //! `avc-ident`: from measurements to models.
 //!
 //! - [`lti`]: the [`lti::StateSpace`] model, poles and modes, frequency response;
+//! - [`connect`]: series and block-diagonal interconnection of models;
 //! - [`discretize`]: ZOH (Van Loan) and Tustin discretisation, the matrix exponential;
 //! - [`modal`]: real modal (block-diagonal) form after Gawronski;
+//! - [`pole_residue`]: fast allocation-free evaluation of a model at many points;
 //! - [`model_io`]: the model JSON file format of ARCHITECTURE.md;
 //! - [`subspace`]: frequency-domain subspace identification (McKelvey, Akçay & Ljung 1996);
 //! - [`identify`]: its front door (FRF + wanted model -> the algorithm, the model, its fit);
@@ -15,6 +17,7 @@
 //! - [`import`]: FRFs and time records from CSV, UFF or MAT files, by extension or format;
 //! - [`fsio`]: atomic output files.
 
+pub mod connect;
 pub mod discretize;
 pub mod freqresp;
 pub mod frf;
@@ -27,6 +30,7 @@ pub mod mat;
 pub mod modal;
 pub mod model_io;
 pub mod names;
+pub mod pole_residue;
 pub mod record;
 pub mod spectral;
 pub mod subspace;

@@ -9,9 +9,11 @@ pub mod identify;
 pub mod input;
 pub mod inspect;
 pub mod paper;
+pub mod predict;
 pub mod report;
 pub mod rig;
 pub mod simulate;
+pub mod tune;
 
 /// Every subcommand returns this; `main` prints the error on one line and exits 2.
 pub type CmdResult = Result<(), Box<dyn std::error::Error>>;

@@ -13,3 +13,4 @@ mod paper_current;
 mod report;
 mod rig;
 mod simulate;
+mod predict;

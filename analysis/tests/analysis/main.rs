@@ -12,3 +12,4 @@ mod figures;
 mod overload;
 mod rig_dataset;
 mod sim_alloc;
+mod predict;
