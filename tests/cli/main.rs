@@ -10,7 +10,7 @@ mod import;
 mod malformed_inputs;
 mod models;
 mod paper_current;
+mod predict;
 mod report;
 mod rig;
 mod simulate;
-mod predict;

@@ -10,6 +10,6 @@ mod drc;
 mod experiments;
 mod figures;
 mod overload;
+mod predict;
 mod rig_dataset;
 mod sim_alloc;
-mod predict;
