@@ -12,6 +12,7 @@ mod lpm_refine;
 mod malformed_inputs;
 mod models;
 mod paper_current;
+mod predict;
 mod report;
 mod rig;
 mod simulate;

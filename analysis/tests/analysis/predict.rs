@@ -1,6 +1,6 @@
 //! The closed loop predicted from the rig's measured FRFs (`datasets/rig/plant_frf.csv`,
 //! 0.125-250 Hz, and `disturbance_frf.csv`) against the simulated random test and the exact
-//! truth loop, for the rig design of `tests/experiments.rs` (the 6-state identified plant,
+//! truth loop, for the rig design of `tests/analysis/experiments.rs` (the 6-state identified plant,
 //! `datasets/rig/design.toml`).
 
 use avc_analysis::evaluate::{evaluate_runs, AnalyzeSettings};
@@ -25,8 +25,7 @@ fn root() -> &'static Path {
 fn design_with(edit: impl Fn(&mut DesignConfig)) -> RepetitiveDesign {
     let plant = read_model(&root().join("tests/data/rig_plant.json")).unwrap();
     let dist = read_model(&root().join("../datasets/appendix_a/disturbance.json")).unwrap();
-    let settings = std::fs::read_to_string(root().join("../datasets/rig/design.toml")).unwrap();
-    let mut config: DesignConfig = toml::from_str(&settings).unwrap();
+    let mut config = DesignConfig::read(&root().join("../datasets/rig/design.toml")).unwrap();
     edit(&mut config);
     RepetitiveDesign::new(&plant, &dist, &config).unwrap()
 }

@@ -3,21 +3,12 @@
 //! one-line errors (exit 2) for an FRF without the design's channels, grids that do not match
 //! and a missing design.
 
+use crate::common::{assert_refused, avc, scratch};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn avc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_avc"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use std::process::Output;
 
 fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc_predict_cli_{}_{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    scratch("predict_cli", name)
 }
 
 fn root() -> &'static Path {
@@ -52,10 +43,7 @@ fn design(d: &Path, rf: &str) -> PathBuf {
 }
 
 fn one_line_error(o: &Output, needle: &str) {
-    assert_eq!(o.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    assert!(err.starts_with("avc: ") && err.contains(needle), "{err}");
+    assert_refused(o, &[needle]);
 }
 
 #[test]
