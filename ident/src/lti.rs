@@ -158,6 +158,21 @@ pub fn validate_names(field: &'static str, names: &[String], count: usize) -> Re
     Ok(())
 }
 
+impl crate::freqresp::Realization for StateSpace {
+    fn a(&self) -> &Mat<f64> {
+        StateSpace::a(self)
+    }
+    fn b(&self) -> &Mat<f64> {
+        StateSpace::b(self)
+    }
+    fn c(&self) -> &Mat<f64> {
+        StateSpace::c(self)
+    }
+    fn d(&self) -> &Mat<f64> {
+        StateSpace::d(self)
+    }
+}
+
 impl StateSpace {
     /// A validated model. `a` is n x n, `b` n x m, `c` p x n, `d` p x m; all entries finite;
     /// `inputs` has m names and `outputs` p names.
@@ -196,6 +211,22 @@ impl StateSpace {
             inputs,
             outputs,
         })
+    }
+
+    /// The model with `A + shift I`: every pole and every zero moves by `shift` (continuous:
+    /// `H(s) -> H(s - shift)`). `shift > 0` undoes an exponential window `e^{-shift t}` on force
+    /// and response, which turns `H(s)` into `H(s + shift)`.
+    pub fn shifted(&self, shift: f64) -> Result<StateSpace, LtiError> {
+        let a = &self.a + faer::Scale(shift) * crate::linalg::eye(self.nstates());
+        Self::new(
+            self.domain,
+            a,
+            self.b.clone(),
+            self.c.clone(),
+            self.d.clone(),
+            self.inputs.clone(),
+            self.outputs.clone(),
+        )
     }
 
     /// A model with default names `u1..um`, `y1..yp`.

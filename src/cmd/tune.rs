@@ -112,10 +112,7 @@ pub fn run(a: Args) -> CmdResult {
     let plant = read(&a.plant_frf)?;
     let dist = read(&a.disturbance_frf)?;
     let base = match &a.config {
-        Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            toml::from_str::<DesignConfig>(&text).map_err(|e| format!("{}: {e}", p.display()))?
-        }
+        Some(p) => DesignConfig::read(p)?,
         None => DesignConfig::default(),
     };
     let toml_path = sibling(&a.out, ".toml");
