@@ -43,7 +43,12 @@ fn frfs() -> (Frf, Frf) {
 fn settings(ctx: &ExperimentContext, measured: &MeasuredLoop) -> PredictSettings {
     let last = *measured.freqs_hz().last().unwrap();
     PredictSettings {
-        modes_hz: ctx.modes_hz().iter().copied().filter(|f| *f < last).collect(),
+        modes_hz: ctx
+            .modes_hz()
+            .iter()
+            .copied()
+            .filter(|f| *f < last)
+            .collect(),
         ..PredictSettings::default()
     }
 }
@@ -102,8 +107,16 @@ fn predicted_attenuation_against_the_simulated_random_test() {
              simulated {sim:+.2} dB",
             k + 1
         );
-        assert!((exact - sim).abs() < 1.5, "mode {}: {exact} vs {sim}", k + 1);
-        assert!((pred - sim).abs() < bound, "mode {}: {pred} vs {sim}", k + 1);
+        assert!(
+            (exact - sim).abs() < 1.5,
+            "mode {}: {exact} vs {sim}",
+            k + 1
+        );
+        assert!(
+            (pred - sim).abs() < bound,
+            "mode {}: {pred} vs {sim}",
+            k + 1
+        );
     }
     eprintln!(
         "margin {:.4} at {:.2} Hz; worst {:+.2} dB at {:.2} Hz (truth {:+.2} dB at {:.2} Hz)",
@@ -131,10 +144,20 @@ fn prediction_from_exact_alias_free_frfs_equals_the_truth_loop() {
     rig.modes.count = 7;
     let (plant, _) = frfs();
     let truth_model = TruthModel::new(&rig).unwrap();
-    let sys = truth_model.sys.select(&["piezo1", "piezo2", "shaker"], &["ldv"]).unwrap();
+    let sys = truth_model
+        .sys
+        .select(&["piezo1", "piezo2", "shaker"], &["ldv"])
+        .unwrap();
     let lines = plant.freqs_hz().to_vec();
     let h = sys.freqresp(&lines).unwrap();
-    let exact = Frf::new(lines, sys.outputs().to_vec(), sys.inputs().to_vec(), h, None).unwrap();
+    let exact = Frf::new(
+        lines,
+        sys.outputs().to_vec(),
+        sys.inputs().to_vec(),
+        h,
+        None,
+    )
+    .unwrap();
     let measured = MeasuredLoop::for_design(&exact, None, &design).unwrap();
     let ctx = ExperimentContext::new(&rig, &design, &BaselineSettings::default()).unwrap();
     let s = settings(&ctx, &measured);
@@ -146,7 +169,10 @@ fn prediction_from_exact_alias_free_frfs_equals_the_truth_loop() {
             "{:.2} Hz: predicted {:+.3} dB, truth {:+.3} dB",
             a.freq_hz, a.attenuation_db, b.attenuation_db
         );
-        assert!((a.attenuation_db - b.attenuation_db).abs() < 1.0, "{a:?} vs {b:?}");
+        assert!(
+            (a.attenuation_db - b.attenuation_db).abs() < 1.0,
+            "{a:?} vs {b:?}"
+        );
     }
     let (wp, wt) = (predicted.pairs[0].worst, truth.pairs[0].worst);
     eprintln!("worst: predicted {wp:?}, truth {wt:?}");
@@ -179,7 +205,11 @@ fn the_truth_loop_flags_the_fast_observer() {
             predicted.margin.sigma_min,
             predicted.margin.freq_hz
         );
-        assert_eq!(truth.stable, stable, "rf {rf}: radius {}", truth.spectral_radius);
+        assert_eq!(
+            truth.stable, stable,
+            "rf {rf}: radius {}",
+            truth.spectral_radius
+        );
     }
 }
 
@@ -232,7 +262,11 @@ fn nyquist_count_on_exact_data_matches_the_eigenvalues() {
                 .zip(&freqs)
                 .map(|(g, &f)| {
                     let z = zero_order_hold(f, ts);
-                    Mat::from_fn(1, m + 1, |i, j| if j < m { g[(i, j)] / z } else { g[(i, j)] })
+                    Mat::from_fn(
+                        1,
+                        m + 1,
+                        |i, j| if j < m { g[(i, j)] / z } else { g[(i, j)] },
+                    )
                 })
                 .collect();
             let frf = Frf::new(freqs.clone(), sys.outputs().to_vec(), inputs, h, None).unwrap();

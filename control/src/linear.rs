@@ -221,15 +221,14 @@ impl LinearController {
         self.poles.iter().filter(|z| z.norm() > 1.0).count()
     }
 
-    /// `K(e^{j theta})` at the normalised frequency `theta = 2 pi f Ts` into `out` (row-major
-    /// `m x p`); false when `e^{j theta}` is a pole. Allocation-free.
-    pub fn response_into(&self, theta: f64, out: &mut [Complex64]) -> bool {
-        let z = Complex64::from_polar(1.0, theta);
+    /// `K(z)` at a point `z` of the unit circle (`z = e^{j 2 pi f Ts}`) into `out` (row-major
+    /// `m x p`); false when `z` is a pole. Allocation-free.
+    pub fn response_into(&self, z: Complex64, out: &mut [Complex64]) -> bool {
         if !self.core.eval_into(z, out) {
             return false;
         }
         if self.filter.len() > 1 {
-            // Gamma(z^-1) = sum_i alpha_i z^-i
+            // Gamma(z^-1) = sum_i alpha_i z^-i, |z| = 1
             let zi = z.conj();
             let mut g = Complex64::new(0.0, 0.0);
             let mut w = Complex64::new(1.0, 0.0);
@@ -254,7 +253,7 @@ impl LinearController {
         freqs_hz
             .iter()
             .map(|&f| {
-                if !self.response_into(2.0 * PI * f * ts, &mut buf) {
+                if !self.response_into(Complex64::from_polar(1.0, 2.0 * PI * f * ts), &mut buf) {
                     return Err(LtiError::Singular(format!(
                         "frequency {f} Hz coincides with a controller pole"
                     )));
@@ -477,7 +476,11 @@ mod tests {
         assert_eq!(full.nrows(), t.nrows());
         let (a, b) = (radius(&t), radius(&full));
         assert!((a - b).abs() < 1e-9, "{a} vs {b}");
-        assert!((a - d.full_loop_radius).abs() < 1e-6, "{a} vs {}", d.full_loop_radius);
+        assert!(
+            (a - d.full_loop_radius).abs() < 1e-6,
+            "{a} vs {}",
+            d.full_loop_radius
+        );
     }
 
     /// The frequency response (core pole–residue form over the scalar Gamma) against the
@@ -494,7 +497,13 @@ mod tests {
             for i in 0..a.nrows() {
                 for j in 0..a.ncols() {
                     let e = (a[(i, j)] - b[(i, j)]).norm();
-                    assert!(e <= 1e-7 * b[(i, j)].norm(), "{}: {} vs {}", e, a[(i, j)], b[(i, j)]);
+                    assert!(
+                        e <= 1e-7 * b[(i, j)].norm(),
+                        "{}: {} vs {}",
+                        e,
+                        a[(i, j)],
+                        b[(i, j)]
+                    );
                 }
             }
         }

@@ -76,7 +76,8 @@ impl PoleResidue {
                 form: Form::Hessenberg(Resolvent::new(sys)),
             });
         }
-        let cplx = |x: &Mat<f64>| Mat::<Complex64>::from_fn(x.nrows(), x.ncols(), |i, j| x[(i, j)].into());
+        let cplx =
+            |x: &Mat<f64>| Mat::<Complex64>::from_fn(x.nrows(), x.ncols(), |i, j| x[(i, j)].into());
         let cv = cplx(sys.c()) * &v;
         let wb = &v_inv * cplx(sys.b());
         let mut residues = Vec::with_capacity(n * p * m);

@@ -120,10 +120,9 @@ pub fn run(a: Args) -> CmdResult {
     }
     let measured = MeasuredLoop::for_design(&plant, dist.as_ref(), &design).map_err(|e| {
         let file = match e {
-            avc_analysis::predict::PredictError::GridMismatch { .. } => a
-                .disturbance_frf
-                .as_deref()
-                .unwrap_or(a.frf.as_path()),
+            avc_analysis::predict::PredictError::GridMismatch { .. } => {
+                a.disturbance_frf.as_deref().unwrap_or(a.frf.as_path())
+            }
             _ => a.frf.as_path(),
         };
         format!("{}: {e}", file.display())
@@ -177,7 +176,11 @@ pub fn run(a: Args) -> CmdResult {
     )?
     .save(&stem)?;
     print_summary(&prediction, truth.as_ref());
-    println!("wrote {} and {}.png/.svg", json_path.display(), stem.display());
+    println!(
+        "wrote {} and {}.png/.svg",
+        json_path.display(),
+        stem.display()
+    );
     Ok(())
 }
 

@@ -46,8 +46,8 @@ pub fn zero_order_hold(f_hz: f64, ts: f64) -> Complex64 {
 pub struct MeasuredLoop {
     pub(super) ts: f64,
     pub(super) channels: LoopChannels,
-    /// `2 pi f ts` per line.
-    pub(super) theta: Vec<f64>,
+    /// `z = e^{j 2 pi f ts}` per line.
+    pub(super) z: Vec<Complex64>,
     /// `G_u(f) Z(f)` per line, `p x m` row-major.
     pub(super) gz: Vec<Complex64>,
     /// `G_d(f)` per line, `p x r` row-major.
@@ -135,7 +135,7 @@ impl MeasuredLoop {
         let nyquist = 0.5 / ts;
         let (p, m, r) = (ru.len(), cu.len(), cd.len());
         let mut freqs = Vec::new();
-        let mut theta = Vec::new();
+        let mut zs = Vec::new();
         let mut gz = Vec::new();
         let mut gd = Vec::new();
         let mut gd_mats = Vec::new();
@@ -170,7 +170,7 @@ impl MeasuredLoop {
             }
             gd_mats.push(Mat::from_fn(p, r, |a, b| hd[(rd[a], cd[b])]));
             freqs.push(f);
-            theta.push(2.0 * PI * f * ts);
+            zs.push(Complex64::from_polar(1.0, 2.0 * PI * f * ts));
         }
         if freqs.is_empty() {
             return Err(PredictError::NoLines {
@@ -189,7 +189,7 @@ impl MeasuredLoop {
         Ok(MeasuredLoop {
             ts,
             channels: channels.clone(),
-            theta,
+            z: zs,
             gz,
             gd,
             open,
@@ -251,8 +251,8 @@ mod tests {
         });
         let b = Mat::from_fn(2, 1, |i, _| if i == 1 { w0 * w0 } else { 0.0 });
         let c = Mat::from_fn(1, 2, |_, j| if j == 0 { 1.0 } else { 0.0 });
-        let sys = StateSpace::with_default_names(Domain::Continuous, a, b, c, Mat::zeros(1, 1))
-            .unwrap();
+        let sys =
+            StateSpace::with_default_names(Domain::Continuous, a, b, c, Mat::zeros(1, 1)).unwrap();
         let dsys = c2d(&sys, ts, Method::Zoh).unwrap();
         let freqs = [1.0, 10.0, 33.0, 49.0, 50.0, 61.0, 100.0];
         let g = sys.freqresp(&freqs).unwrap();
@@ -260,7 +260,10 @@ mod tests {
         for ((f, g), gz) in freqs.iter().zip(&g).zip(&gz) {
             let approx = g[(0, 0)] * zero_order_hold(*f, ts);
             let e = (approx - gz[(0, 0)]).norm() / gz[(0, 0)].norm();
-            assert!(e < 3.0 * (f * ts).powi(2) + 1e-9, "{f} Hz: relative {e:.2e}");
+            assert!(
+                e < 3.0 * (f * ts).powi(2) + 1e-9,
+                "{f} Hz: relative {e:.2e}"
+            );
         }
         assert_eq!(zero_order_hold(0.0, ts), Complex64::new(1.0, 0.0));
     }

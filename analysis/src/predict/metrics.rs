@@ -80,34 +80,38 @@ pub(super) fn pair_metrics(
             )?;
             let db = ratio_db(open, closed, i, j);
             let worst_in = |lo: f64, hi: f64| {
-                freqs
+                let (a, b) = (
+                    freqs.partition_point(|f| *f < lo),
+                    freqs.partition_point(|f| *f <= hi),
+                );
+                freqs[a..b]
                     .iter()
-                    .zip(&db)
-                    .filter(|(f, d)| **f >= lo && **f <= hi && d.is_finite())
+                    .zip(&db[a..b])
+                    .filter(|(_, d)| d.is_finite())
                     .fold(
                         Worst {
                             db: f64::NEG_INFINITY,
                             freq_hz: f64::NAN,
                         },
-                        |w, (&f, &d)| if d > w.db { Worst { db: d, freq_hz: f } } else { w },
+                        |w, (&f, &d)| {
+                            if d > w.db {
+                                Worst { db: d, freq_hz: f }
+                            } else {
+                                w
+                            }
+                        },
                     )
             };
-            let amplification_bands = amplification_bands(
-                open,
-                closed,
-                output,
-                dist,
-                settings.amplification_db,
-                band,
-            )?
-            .into_iter()
-            .map(|(start_hz, end_hz, worst_db)| PredictedBand {
-                start_hz,
-                end_hz,
-                worst_db,
-                worst_hz: worst_in(start_hz, end_hz).freq_hz,
-            })
-            .collect();
+            let amplification_bands =
+                amplification_bands(open, closed, output, dist, settings.amplification_db, band)?
+                    .into_iter()
+                    .map(|(start_hz, end_hz, worst_db)| PredictedBand {
+                        start_hz,
+                        end_hz,
+                        worst_db,
+                        worst_hz: worst_in(start_hz, end_hz).freq_hz,
+                    })
+                    .collect();
             let band_rms_ratio = band_rms_ratio(open, closed, output, dist, band.0, band.1)?;
             out.push(PairMetrics {
                 output: output.clone(),

@@ -87,7 +87,9 @@ pub enum PredictError {
         index: usize,
     },
     /// No plant FRF line lies below the controller's Nyquist frequency.
-    #[error("the plant FRF has no line below the Nyquist frequency {nyquist_hz} Hz of ts = {ts} s")]
+    #[error(
+        "the plant FRF has no line below the Nyquist frequency {nyquist_hz} Hz of ts = {ts} s"
+    )]
     NoLines { nyquist_hz: f64, ts: f64 },
     /// The controller runs at another period than the measured loop was prepared for.
     #[error("the controller runs at ts = {controller} s, the measured loop was prepared for {measured} s")]
@@ -102,7 +104,9 @@ pub enum PredictError {
         problem: String,
     },
     /// `I - L` is singular at a line, or the controller has a pole on it.
-    #[error("the loop is singular at {freq_hz} Hz (a controller pole on the line, or det(I - L) = 0)")]
+    #[error(
+        "the loop is singular at {freq_hz} Hz (a controller pole on the line, or det(I - L) = 0)"
+    )]
     SingularLoop { freq_hz: f64 },
     /// A predicted response is NaN or infinite.
     #[error("the predicted {what} is not finite at {freq_hz} Hz")]
@@ -153,7 +157,10 @@ impl PredictSettings {
     fn check(&self) -> Result<(), PredictError> {
         let bad = |field, problem: String| Err(PredictError::BadSetting { field, problem });
         if let Some(f) = self.modes_hz.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
-            return bad("modes_hz", format!("every mode must be finite and > 0, found {f}"));
+            return bad(
+                "modes_hz",
+                format!("every mode must be finite and > 0, found {f}"),
+            );
         }
         if !(self.mode_window.is_finite() && self.mode_window > 0.0 && self.mode_window < 1.0) {
             return bad(
@@ -169,7 +176,10 @@ impl PredictSettings {
         }
         let (a, b) = self.band_hz;
         if a.is_nan() || b.is_nan() || a >= b {
-            return bad("band_hz", format!("must be an increasing pair, found {a}..{b}"));
+            return bad(
+                "band_hz",
+                format!("must be an increasing pair, found {a}..{b}"),
+            );
         }
         Ok(())
     }
@@ -328,8 +338,8 @@ pub fn predict(
     let mut sigma_min = Vec::with_capacity(n);
     let mut t = vec![Complex64::default(); p * r];
     let mut closed = Vec::with_capacity(n);
-    for (k, &theta) in measured.theta.iter().enumerate() {
-        if !controller.response_into(theta, &mut line.k) {
+    for (k, &z) in measured.z.iter().enumerate() {
+        if !controller.response_into(z, &mut line.k) {
             return Err(PredictError::SingularLoop { freq_hz: freqs[k] });
         }
         let gz = &measured.gz[k * p * m..(k + 1) * p * m];
@@ -372,7 +382,11 @@ pub fn predict(
     };
     let measured_points = freqs.iter().copied().zip(det.iter().copied());
     let nyquist = Nyquist::count(
-        below.iter().copied().chain(measured_points).chain(above.iter().copied()),
+        below
+            .iter()
+            .copied()
+            .chain(measured_points)
+            .chain(above.iter().copied()),
         controller.unstable_poles(),
         matches!(outside, Outside::Model(_)),
     );
@@ -443,9 +457,8 @@ fn model_loop(
     freqs
         .iter()
         .map(|&f| {
-            let theta = 2.0 * std::f64::consts::PI * f * ts;
-            let z = Complex64::from_polar(1.0, theta);
-            if !(controller.response_into(theta, &mut line.k) && g.eval_into(z, &mut gz)) {
+            let z = Complex64::from_polar(1.0, 2.0 * std::f64::consts::PI * f * ts);
+            if !(controller.response_into(z, &mut line.k) && g.eval_into(z, &mut gz)) {
                 return Err(PredictError::SingularLoop { freq_hz: f });
             }
             Ok((f, line.eval(&gz, None).0))

@@ -187,10 +187,18 @@ pub fn truth_closed_loop(
     let mut xs = Signal::state(nx, 0, n, r).times(a).plus(&v.times(&bu));
     xs.w = &xs.w + &bw;
     put(0, &xs);
-    put(o_k, &Signal::state(nk, o_k, n, r).times(k.a()).plus(&ys.times(k.b())));
+    put(
+        o_k,
+        &Signal::state(nk, o_k, n, r)
+            .times(k.a())
+            .plus(&ys.times(k.b())),
+    );
     for l in 0..dy {
         let s = if l == 0 {
-            Signal { x: y.x.clone(), w: y.w.clone() }
+            Signal {
+                x: y.x.clone(),
+                w: y.w.clone(),
+            }
         } else {
             Signal::state(p, o_y + (l - 1) * p, n, r)
         };
@@ -198,7 +206,10 @@ pub fn truth_closed_loop(
     }
     for l in 0..dl {
         let s = if l == 0 {
-            Signal { x: u.x.clone(), w: u.w.clone() }
+            Signal {
+                x: u.x.clone(),
+                w: u.w.clone(),
+            }
         } else {
             Signal::state(m, o_u + (l - 1) * m, n, r)
         };
