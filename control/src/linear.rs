@@ -364,6 +364,17 @@ mod tests {
             .collect()
     }
 
+    /// The online controller's commands for the measurements `ys`.
+    fn online(c: &mut dyn Controller, ys: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let mut u = vec![0.0; c.ninputs()];
+        ys.iter()
+            .map(|y| {
+                c.step(y, &mut u);
+                u.clone()
+            })
+            .collect()
+    }
+
     /// A deterministic, broadband measurement sequence (a sum of incommensurate tones).
     fn measurements(len: usize, p: usize, scale: f64) -> Vec<Vec<f64>> {
         (0..len)
@@ -428,14 +439,7 @@ mod tests {
                     saturation: SaturationHandling::Paper,
                     ..RuntimeOptions::from_design(&d)
                 };
-                let mut c = RepetitiveMpc::new(&d, opts).unwrap();
-                let mut u = vec![0.0; c.ninputs()];
-                ys.iter()
-                    .map(|y| {
-                        c.step(y, &mut u);
-                        u.clone()
-                    })
-                    .collect()
+                online(&mut RepetitiveMpc::new(&d, opts).unwrap(), &ys)
             };
             let got = step_all(k.state_space(), &ys);
             let e = max_rel_diff(&got, &want);
@@ -515,15 +519,7 @@ mod tests {
     #[test]
     fn pid_and_lqg_realisations_step_like_the_controllers() {
         let ys = measurements(2000, 1, 1e-4);
-        let run = |c: &mut dyn Controller| -> Vec<Vec<f64>> {
-            let mut u = vec![0.0; c.ninputs()];
-            ys.iter()
-                .map(|y| {
-                    c.step(y, &mut u);
-                    u.clone()
-                })
-                .collect()
-        };
+        let run = |c: &mut dyn Controller| online(c, &ys);
         let settings = PidSettings {
             ts: 5e-4,
             noutputs: 1,

@@ -17,7 +17,7 @@ use super::{PredictError, PredictSettings};
 use crate::experiments::ExperimentContext;
 use avc_control::linear::LinearController;
 use avc_ident::frf::Frf;
-use avc_ident::lti::{Domain, LtiError, StateSpace};
+use avc_ident::lti::{find_channels, Domain, LtiError, StateSpace};
 use faer::Mat;
 use num_complex::Complex64;
 use serde::Serialize;
@@ -88,19 +88,12 @@ fn rows(m: &Mat<f64>, rows: &[usize]) -> Mat<f64> {
 }
 
 fn positions(names: &[String], wanted: &[String], what: &str) -> Result<Vec<usize>, PredictError> {
-    wanted
-        .iter()
-        .map(|w| {
-            names
-                .iter()
-                .position(|n| n == w)
-                .ok_or_else(|| PredictError::MissingChannel {
-                    which: "the rig's truth model",
-                    pair: format!("{what} {w}"),
-                    available: names.join(", "),
-                })
-        })
-        .collect()
+    let wanted: Vec<&str> = wanted.iter().map(String::as_str).collect();
+    find_channels(names, &wanted).map_err(|u| PredictError::MissingChannel {
+        which: "the rig's truth model",
+        pair: format!("{what} {}", u.name),
+        available: u.available,
+    })
 }
 
 /// The closed loop (disturbances -> measured outputs, discrete) and the open loop of the same
