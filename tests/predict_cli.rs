@@ -1,5 +1,7 @@
 //! `avc predict` end to end: a design made by `avc design` on the rig's identified plant
-//! (`datasets/rig/design.toml`), the rig's measured FRFs, the truth loop with `--rig`, and the
+//! (`datasets/rig/design.toml`), the rig's measured FRFs, the truth loop with `--rig` (the
+//! default rig, and one without its anti-aliasing filter that the paper's `rf = 2e-4`
+//! destabilises), and the
 //! one-line errors (exit 2) for an FRF without the design's channels, grids that do not match
 //! and a missing design.
 
@@ -62,11 +64,25 @@ fn one_line_error(o: &Output, needle: &str) {
 fn predicts_flags_the_fast_observer_and_names_bad_inputs() {
     let plant_frf = root().join("datasets/rig/plant_frf.csv");
     let dist_frf = root().join("datasets/rig/disturbance_frf.csv");
-    for (rf, rig_stable) in [("2.0", true), ("2e-4", false)] {
-        let d = dir(&format!("rf{rf}"));
+    // the rig without its anti-aliasing filter, on which the paper's rf = 2e-4 is unstable
+    let rig = std::fs::read_to_string(root().join("datasets/rig/rig.toml")).unwrap();
+    let no_filter = rig.replacen(
+        "[anti_aliasing]\nenabled = true",
+        "[anti_aliasing]\nenabled = false",
+        1,
+    );
+    assert_ne!(rig, no_filter);
+    let rig_path = dir("rig").join("no_filter.toml");
+    std::fs::write(&rig_path, no_filter).unwrap();
+    for (rf, rig_file, rig_stable) in [
+        ("2.0", None, true),
+        ("2e-4", None, true),
+        ("2e-4", Some(&rig_path), false),
+    ] {
+        let d = dir(&format!("rf{rf}{}", rig_file.is_some()));
         let design = design(&d, rf);
         let out = d.join("out");
-        let o = avc(&[
+        let mut args = vec![
             "predict",
             "--design",
             s(&design),
@@ -74,10 +90,12 @@ fn predicts_flags_the_fast_observer_and_names_bad_inputs() {
             s(&plant_frf),
             "--disturbance-frf",
             s(&dist_frf),
-            "--rig",
             "-o",
             s(&out),
-        ]);
+            "--rig",
+        ];
+        args.extend(rig_file.map(|p| s(p)));
+        let o = avc(&args);
         let stdout = String::from_utf8_lossy(&o.stdout);
         assert!(
             o.status.success(),

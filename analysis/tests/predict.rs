@@ -53,22 +53,23 @@ fn settings(ctx: &ExperimentContext, measured: &MeasuredLoop) -> PredictSettings
     }
 }
 
-/// Issue 14's acceptance test, on today's rig data (no signal chain yet), for the rig design:
+/// Issue 14's acceptance test on the rig data (`datasets/rig`, with the signal chain), for the
+/// rig design:
 /// the random test simulated as `avc simulate --scenario random --controllers open,mpc` +
 /// `avc analyze` (its defaults) against the exact truth loop and the prediction from the
 /// measured FRFs.
 ///
 /// - The exact truth loop agrees with the simulation within 1.5 dB at modes 1-3 (0.1 dB seen):
 ///   the realisation of `K`, its timing and the simulator's wiring are the same loop.
-/// - The prediction from the measured FRFs agrees within 1.5 dB at mode 3 only (0.0 dB seen).
-///   Measured today: mode 1 +30.1 dB (simulated +33.2: the measured open-loop peak is 1.8 dB
-///   low from Hann leakage at 0.125 Hz lines, and the 1944 Hz mode folding to 56 Hz moves the
-///   closed-loop peak, which no FRF below Nyquist can show; without the modes above 1.5 kHz
-///   the truth gives +32.8), mode 2 -0.1 dB (simulated +4.4: at 77 Hz the two patches' paths
-///   cancel in `L = G_1 K_1 + G_2 K_2`, and the 5-10 % random error of each measured FRF at a
-///   per-pair coherence of 0.5 moves `|L|` from 0.71 to 0.30). Bounded here at 3.5 and 5 dB;
-///   to be tightened to 1.5 dB on the rig data regenerated with the signal chain (issue 14
-///   item 1: anti-aliasing filter, plant measured 0-800 Hz).
+/// - The prediction from the measured FRFs agrees within 1.5 dB at mode 3 only (0.0 dB seen),
+///   and finds the worst amplification (+8.0 dB at 32.6 Hz; truth +8.0 dB at 32.9 Hz).
+///   Mode 1: +29.7 dB against +31.8 simulated: the measured open-loop peak is about 1.8 dB low
+///   from Hann leakage at 0.125 Hz lines (the simulated test is analysed at 0.061 Hz). Mode 2:
+///   +0.7 dB against +4.5: at 77 Hz the two patches' paths cancel in `L = G_1 K_1 + G_2 K_2`,
+///   and the 5-10 % random error of each measured FRF (per-pair coherence about 0.5 with three
+///   inputs driven at once, 60 averages) moves `|L|` by half (0.71 -> 0.30 on the earlier
+///   data). Bounded here at 3.5 and 5 dB: the data, not the method (the exact-FRF test below
+///   agrees to 0.4 dB), limits these two modes.
 #[test]
 fn predicted_attenuation_against_the_simulated_random_test() {
     let design = design_with(|_| {});
@@ -132,10 +133,11 @@ fn predicted_attenuation_against_the_simulated_random_test() {
 /// What the method gives on a clean measurement: the exact continuous FRFs of a rig without
 /// the modes above 1.5 kHz (`[modes] count = 7`, nothing folds into the band; no leakage, no
 /// noise) on the measured lines. The prediction then equals the exact truth loop of that rig
-/// up to the hold's alias terms of the modes that remain (1036 and 1458 Hz: 1-6 % of the
-/// actuator paths at 20-50 Hz): modes 2 and 3 within 0.01 dB, mode 1 within 1 dB (+33.46
-/// against +32.78: its closed-loop peak sits on the broad 20-35 Hz hump), the worst
-/// amplification within 0.3 dB (+6.29 dB, the hump's flat top at 33-35 Hz).
+/// up to the hold's alias terms of the modes that remain (1036 and 1458 Hz, behind the
+/// anti-aliasing filter): modes 2 and 3 within 0.01 dB, mode 1 within 1 dB (+31.66 against
+/// +31.30: its closed-loop peak sits on the broad 20-35 Hz hump), the worst amplification
+/// within 0.3 dB (+8.0 against +8.18 dB, the hump's top at 32-33 Hz). The bench's delays are
+/// applied to the FRFs as `rig measure` does.
 #[test]
 fn prediction_from_exact_alias_free_frfs_equals_the_truth_loop() {
     use avc_analysis::rig::truth::TruthModel;
@@ -149,7 +151,19 @@ fn prediction_from_exact_alias_free_frfs_equals_the_truth_loop() {
         .select(&["piezo1", "piezo2", "shaker"], &["ldv"])
         .unwrap();
     let lines = plant.freqs_hz().to_vec();
-    let h = sys.freqresp(&lines).unwrap();
+    // the bench's delays, applied as `rig measure` does (exactly, to every response)
+    let tau = rig.delay.input_s + rig.delay.output_s + rig.delay.computation_s;
+    let h: Vec<_> = sys
+        .freqresp(&lines)
+        .unwrap()
+        .into_iter()
+        .zip(&lines)
+        .map(|(g, f)| {
+            let lag =
+                num_complex::Complex64::from_polar(1.0, -2.0 * std::f64::consts::PI * f * tau);
+            faer::Mat::from_fn(1, 3, |i, j| g[(i, j)] * lag)
+        })
+        .collect();
     let exact = Frf::new(
         lines,
         sys.outputs().to_vec(),
@@ -180,36 +194,38 @@ fn prediction_from_exact_alias_free_frfs_equals_the_truth_loop() {
     assert_eq!(predicted.stable, truth.stable);
 }
 
-/// The paper's observer weight `rf = 2e-4` (instead of the rig setting 2) destabilises the rig
-/// (its unmodelled 416/688 Hz modes and the modes above 1 kHz that fold into the band): the
-/// truth loop says so; the rig setting is stable.
+/// The truth loop flags the designs the rig destabilises: the paper's observer weight
+/// `rf = 2e-4` (instead of the rig setting 2) on the rig without its anti-aliasing filter, where
+/// the modes above 1 kHz fold into the band (the 1944 Hz mode to 56 Hz); with the filter (the
+/// default rig) the same design is stable, and the rig setting is stable on both.
 #[test]
 fn the_truth_loop_flags_the_fast_observer() {
     let (plant, dist) = frfs();
-    for (rf, stable) in [(2.0, true), (2e-4, false)] {
+    let mut no_filter = RigConfig::default();
+    no_filter.anti_aliasing.enabled = false;
+    for (rig, name, rf, stable) in [
+        (RigConfig::default(), "default", 2.0, true),
+        (RigConfig::default(), "default", 2e-4, true),
+        (no_filter.clone(), "no anti-aliasing", 2.0, true),
+        (no_filter, "no anti-aliasing", 2e-4, false),
+    ] {
         let design = design_with(|c| c.observer.rf = rf);
         let measured = MeasuredLoop::for_design(&plant, Some(&dist), &design).unwrap();
-        let ctx =
-            ExperimentContext::new(&RigConfig::default(), &design, &BaselineSettings::default())
-                .unwrap();
+        let ctx = ExperimentContext::new(&rig, &design, &BaselineSettings::default()).unwrap();
         let s = settings(&ctx, &measured);
         let k = LinearController::repetitive_mpc(&design).unwrap();
         let truth = truth_loop(&ctx, &k, measured.freqs_hz(), &s).unwrap();
-        let predicted = predict_design(&measured, &design, &s).unwrap();
         eprintln!(
-            "rf {rf:e}: truth radius {:.6} ({} eigenvalues outside); measured loop: {} closed-loop \
-             poles outside, margin {:.4} at {:.2} Hz",
+            "{name} rig, rf {rf:e}: truth radius {:.6} ({} eigenvalues outside)",
             truth.spectral_radius,
             truth.unstable_eigenvalues.len(),
-            predicted.nyquist.closed_loop_unstable_poles,
-            predicted.margin.sigma_min,
-            predicted.margin.freq_hz
         );
         assert_eq!(
             truth.stable, stable,
-            "rf {rf}: radius {}",
+            "{name}, rf {rf}: radius {}",
             truth.spectral_radius
         );
+        assert_eq!(truth.unstable_eigenvalues.is_empty(), stable);
     }
 }
 
