@@ -221,15 +221,14 @@ impl LinearController {
         self.poles.iter().filter(|z| z.norm() > 1.0).count()
     }
 
-    /// `K(e^{j theta})` at the normalised frequency `theta = 2 pi f Ts` into `out` (row-major
-    /// `m x p`); false when `e^{j theta}` is a pole. Allocation-free.
-    pub fn response_into(&self, theta: f64, out: &mut [Complex64]) -> bool {
-        let z = Complex64::from_polar(1.0, theta);
+    /// `K(z)` at a point `z` of the unit circle (`z = e^{j 2 pi f Ts}`) into `out` (row-major
+    /// `m x p`); false when `z` is a pole. Allocation-free.
+    pub fn response_into(&self, z: Complex64, out: &mut [Complex64]) -> bool {
         if !self.core.eval_into(z, out) {
             return false;
         }
         if self.filter.len() > 1 {
-            // Gamma(z^-1) = sum_i alpha_i z^-i
+            // Gamma(z^-1) = sum_i alpha_i z^-i, |z| = 1
             let zi = z.conj();
             let mut g = Complex64::new(0.0, 0.0);
             let mut w = Complex64::new(1.0, 0.0);
@@ -254,7 +253,7 @@ impl LinearController {
         freqs_hz
             .iter()
             .map(|&f| {
-                if !self.response_into(2.0 * PI * f * ts, &mut buf) {
+                if !self.response_into(Complex64::from_polar(1.0, 2.0 * PI * f * ts), &mut buf) {
                     return Err(LtiError::Singular(format!(
                         "frequency {f} Hz coincides with a controller pole"
                     )));
@@ -365,6 +364,17 @@ mod tests {
             .collect()
     }
 
+    /// The online controller's commands for the measurements `ys`.
+    fn online(c: &mut dyn Controller, ys: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let mut u = vec![0.0; c.ninputs()];
+        ys.iter()
+            .map(|y| {
+                c.step(y, &mut u);
+                u.clone()
+            })
+            .collect()
+    }
+
     /// A deterministic, broadband measurement sequence (a sum of incommensurate tones).
     fn measurements(len: usize, p: usize, scale: f64) -> Vec<Vec<f64>> {
         (0..len)
@@ -429,14 +439,7 @@ mod tests {
                     saturation: SaturationHandling::Paper,
                     ..RuntimeOptions::from_design(&d)
                 };
-                let mut c = RepetitiveMpc::new(&d, opts).unwrap();
-                let mut u = vec![0.0; c.ninputs()];
-                ys.iter()
-                    .map(|y| {
-                        c.step(y, &mut u);
-                        u.clone()
-                    })
-                    .collect()
+                online(&mut RepetitiveMpc::new(&d, opts).unwrap(), &ys)
             };
             let got = step_all(k.state_space(), &ys);
             let e = max_rel_diff(&got, &want);
@@ -516,15 +519,7 @@ mod tests {
     #[test]
     fn pid_and_lqg_realisations_step_like_the_controllers() {
         let ys = measurements(2000, 1, 1e-4);
-        let run = |c: &mut dyn Controller| -> Vec<Vec<f64>> {
-            let mut u = vec![0.0; c.ninputs()];
-            ys.iter()
-                .map(|y| {
-                    c.step(y, &mut u);
-                    u.clone()
-                })
-                .collect()
-        };
+        let run = |c: &mut dyn Controller| online(c, &ys);
         let settings = PidSettings {
             ts: 5e-4,
             noutputs: 1,

@@ -1,14 +1,25 @@
 //! `avc predict` end to end: a design made by `avc design` on the rig's identified plant
-//! (`datasets/rig/design.toml`), the rig's measured FRFs, the truth loop with `--rig`, and the
+//! (`datasets/rig/design.toml`), the rig's measured FRFs, the truth loop with `--rig` (the
+//! default rig, and one without its anti-aliasing filter that the paper's `rf = 2e-4`
+//! destabilises), and the
 //! one-line errors (exit 2) for an FRF without the design's channels, grids that do not match
 //! and a missing design.
 
-use crate::common::{assert_refused, avc, scratch};
 use std::path::{Path, PathBuf};
-use std::process::Output;
+use std::process::{Command, Output};
+
+fn avc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_avc"))
+        .args(args)
+        .output()
+        .unwrap()
+}
 
 fn dir(name: &str) -> PathBuf {
-    scratch("predict_cli", name)
+    let d = std::env::temp_dir().join(format!("avc_predict_cli_{}_{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
 }
 
 fn root() -> &'static Path {
@@ -43,32 +54,32 @@ fn design(d: &Path, rf: &str) -> PathBuf {
 }
 
 fn one_line_error(o: &Output, needle: &str) {
-    assert_refused(o, &[needle]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.starts_with("avc: ") && err.contains(needle), "{err}");
 }
 
 #[test]
 fn predicts_flags_the_fast_observer_and_names_bad_inputs() {
     let plant_frf = root().join("datasets/rig/plant_frf.csv");
     let dist_frf = root().join("datasets/rig/disturbance_frf.csv");
-    // the bench without its signal chain (no anti-aliasing filter, ideal amplifier and
-    // decoder, no computation delay): the modes above 1 kHz fold into the band and the paper's
-    // fast observer destabilises the loop; the default rig has the chain and keeps it stable
-    let bare = dir("bare").join("bare.toml");
-    std::fs::write(
-        &bare,
-        "[anti_aliasing]\nenabled = false\n[amplifier]\nbandwidth_hz = inf\n\
-         [sensors]\nldv_lowpass_hz = inf\n[delay]\ncomputation_s = 0.0\n",
-    )
-    .unwrap();
-    for (rf, rig, rig_stable) in [
+    // the rig without its anti-aliasing filter, on which the paper's rf = 2e-4 is unstable
+    let rig = std::fs::read_to_string(root().join("datasets/rig/rig.toml")).unwrap();
+    let no_filter = rig.replacen(
+        "[anti_aliasing]\nenabled = true",
+        "[anti_aliasing]\nenabled = false",
+        1,
+    );
+    assert_ne!(rig, no_filter);
+    let rig_path = dir("rig").join("no_filter.toml");
+    std::fs::write(&rig_path, no_filter).unwrap();
+    for (rf, rig_file, rig_stable) in [
         ("2.0", None, true),
         ("2e-4", None, true),
-        ("2e-4", Some(&bare), false),
+        ("2e-4", Some(&rig_path), false),
     ] {
-        let d = dir(&format!(
-            "rf{rf}{}",
-            if rig.is_some() { "bare" } else { "" }
-        ));
+        let d = dir(&format!("rf{rf}{}", rig_file.is_some()));
         let design = design(&d, rf);
         let out = d.join("out");
         let mut args = vec![
@@ -79,10 +90,11 @@ fn predicts_flags_the_fast_observer_and_names_bad_inputs() {
             s(&plant_frf),
             "--disturbance-frf",
             s(&dist_frf),
+            "-o",
+            s(&out),
             "--rig",
         ];
-        args.extend(rig.map(|p| s(p)));
-        args.extend(["-o", s(&out)]);
+        args.extend(rig_file.map(|p| s(p)));
         let o = avc(&args);
         let stdout = String::from_utf8_lossy(&o.stdout);
         assert!(

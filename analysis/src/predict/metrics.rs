@@ -80,10 +80,14 @@ pub(super) fn pair_metrics(
             )?;
             let db = ratio_db(open, closed, i, j);
             let worst_in = |lo: f64, hi: f64| {
-                freqs
+                let (a, b) = (
+                    freqs.partition_point(|f| *f < lo),
+                    freqs.partition_point(|f| *f <= hi),
+                );
+                freqs[a..b]
                     .iter()
-                    .zip(&db)
-                    .filter(|(f, d)| **f >= lo && **f <= hi && d.is_finite())
+                    .zip(&db[a..b])
+                    .filter(|(_, d)| d.is_finite())
                     .fold(
                         Worst {
                             db: f64::NEG_INFINITY,

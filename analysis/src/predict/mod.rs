@@ -338,8 +338,8 @@ pub fn predict(
     let mut sigma_min = Vec::with_capacity(n);
     let mut t = vec![Complex64::default(); p * r];
     let mut closed = Vec::with_capacity(n);
-    for (k, &theta) in measured.theta.iter().enumerate() {
-        if !controller.response_into(theta, &mut line.k) {
+    for (k, &z) in measured.z.iter().enumerate() {
+        if !controller.response_into(z, &mut line.k) {
             return Err(PredictError::SingularLoop { freq_hz: freqs[k] });
         }
         let gz = &measured.gz[k * p * m..(k + 1) * p * m];
@@ -457,9 +457,8 @@ fn model_loop(
     freqs
         .iter()
         .map(|&f| {
-            let theta = 2.0 * std::f64::consts::PI * f * ts;
-            let z = Complex64::from_polar(1.0, theta);
-            if !(controller.response_into(theta, &mut line.k) && g.eval_into(z, &mut gz)) {
+            let z = Complex64::from_polar(1.0, 2.0 * std::f64::consts::PI * f * ts);
+            if !(controller.response_into(z, &mut line.k) && g.eval_into(z, &mut gz)) {
                 return Err(PredictError::SingularLoop { freq_hz: f });
             }
             Ok((f, line.eval(&gz, None).0))
