@@ -3,9 +3,10 @@
 //! `shaker`), 1 output (`ldv`). The "measurement" is the rig truth's continuous FRF on those
 //! lines; the design is the rig design of `tests/experiments.rs`. The measured loop is
 //! prepared once ([`MeasuredLoop`]); each iteration forms the controller `K(z)` and predicts.
-//! Target: well under 10 ms.
+//! Target: well under 10 ms. The second benchmark is one whole candidate of the search (design
+//! and prediction): `avc tune` evaluates some 500-800 of them.
 
-use avc_analysis::predict::{predict, MeasuredLoop, Outside, PredictSettings};
+use avc_analysis::predict::{predict, predict_design, MeasuredLoop, Outside, PredictSettings};
 use avc_analysis::rig::config::RigConfig;
 use avc_analysis::rig::truth::TruthModel;
 use avc_control::design::{DesignConfig, RepetitiveDesign};
@@ -50,6 +51,21 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let k = LinearController::repetitive_mpc(black_box(&design)).unwrap();
                 black_box(predict(&measured, &k, Outside::Model(&design.plant.sys), &s).unwrap())
+            })
+        },
+    );
+    // one candidate of `avc tune`: the whole design (augmented system, gamma-LQR, Laguerre MPC,
+    // Kalman, constraints) with mode weights, then its prediction
+    let mut tuned = config.clone();
+    tuned.mpc.gamma = 0.98;
+    tuned.mpc.mode_weights = vec![1e3, 1e2, 10.0];
+    tuned.observer.rf = 2e-4;
+    c.bench_function(
+        "tune candidate: design with mode weights + 6400-line prediction",
+        |b| {
+            b.iter(|| {
+                let d = RepetitiveDesign::new(&plant, &dist, black_box(&tuned)).unwrap();
+                black_box(predict_design(&measured, &d, &s).unwrap())
             })
         },
     );

@@ -45,6 +45,14 @@ pub enum TuneError {
         field: &'static str,
         problem: String,
     },
+    /// The plant FRF stops below the judged band: what the controller does above it (spillover
+    /// into modes the FRF does not show) cannot be predicted.
+    #[error(
+        "the plant FRF ends at {plant_hz} Hz, below the judged band's {judged_hz} Hz: spillover \
+         above its last line cannot be predicted (measure the plant to {judged_hz} Hz, or judge \
+         a narrower band with --judged)"
+    )]
+    BandNotMeasured { plant_hz: f64, judged_hz: f64 },
     /// The plant FRF shows no resonance in a band the search needs.
     #[error("the plant FRF has no resonance in {lo}..{hi} Hz (nothing to attenuate)")]
     NoResonance { lo: f64, hi: f64 },

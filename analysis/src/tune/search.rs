@@ -296,6 +296,13 @@ pub fn tune(
     progress: TuneProgress<'_>,
 ) -> Result<TuneResult, TuneError> {
     settings.check()?;
+    let plant_hz = plant.freqs_hz().last().copied().unwrap_or(0.0);
+    if plant_hz < settings.judged_hz.1 * (1.0 - 1e-6) {
+        return Err(TuneError::BandNotMeasured {
+            plant_hz,
+            judged_hz: settings.judged_hz.1,
+        });
+    }
     let models = DesignModels::identify(plant, disturbance, settings.target_modes)?;
     // the measured loop depends only on the channels and the period, the same for every candidate
     let probe = RepetitiveDesign::new(
@@ -452,13 +459,23 @@ mod tests {
         toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
     }
 
-    /// The embedded rig FRFs (plant 0-250 Hz, disturbance 0-800 Hz): the search finds a design
-    /// that the prediction judges feasible and that attenuates each of the three modes, and
-    /// reports the best with and without the internal model.
+    /// Judged over what the embedded 0-250 Hz plant FRF covers.
+    fn narrow() -> TuneSettings {
+        TuneSettings {
+            judged_hz: (5.0, 250.0),
+            ..TuneSettings::default()
+        }
+    }
+
+    /// The embedded rig FRFs (plant 0-250 Hz, disturbance 0-800 Hz), judged over 5-250 Hz: the
+    /// search finds a design that the prediction judges feasible and that attenuates each of the
+    /// three modes, and reports the best with and without the internal model. (On the bench this
+    /// design is not safe: the 0-250 Hz FRF cannot show the 416 and 688 Hz modes it excites; the
+    /// README's pipeline measures the plant to 800 Hz.)
     #[test]
     fn the_rig_design_attenuates_every_target_mode_within_the_bounds() {
         let (plant, dist) = (dataset("plant_frf.csv"), dataset("disturbance_frf.csv"));
-        let settings = TuneSettings::default();
+        let settings = narrow();
         let r = tune(&plant, &dist, &rig_base(), &settings, &|_, _| {}).unwrap();
         assert_eq!(r.models.target_modes_hz.len(), 3);
         for (got, want) in r.models.target_modes_hz.iter().zip([16.07, 77.14, 209.6]) {
@@ -476,11 +493,11 @@ mod tests {
     }
 
     #[test]
-    fn bad_settings_and_missing_channels_are_named() {
+    fn bad_settings_short_frfs_and_missing_channels_are_named() {
         let (plant, dist) = (dataset("plant_frf.csv"), dataset("disturbance_frf.csv"));
         let bad = TuneSettings {
             target_modes: 0,
-            ..TuneSettings::default()
+            ..narrow()
         };
         assert!(matches!(
             tune(&plant, &dist, &rig_base(), &bad, &|_, _| {}),
@@ -489,15 +506,20 @@ mod tests {
                 ..
             })
         ));
-        // the disturbance FRF as the plant FRF: no actuator columns
+        // a 0-250 Hz plant FRF judged up to 800 Hz: refused, not guessed
         assert!(matches!(
             tune(
-                &dist,
+                &plant,
                 &dist,
                 &rig_base(),
                 &TuneSettings::default(),
                 &|_, _| {}
             ),
+            Err(TuneError::BandNotMeasured { .. })
+        ));
+        // the disturbance FRF as the plant FRF: no actuator columns
+        assert!(matches!(
+            tune(&dist, &dist, &rig_base(), &narrow(), &|_, _| {}),
             Err(TuneError::Predict(_)) | Err(TuneError::Design(_))
         ));
     }
