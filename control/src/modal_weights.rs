@@ -72,7 +72,8 @@ pub fn mode_projectors(a: &Mat<f64>) -> Result<Vec<ModeProjector>, ModalWeightEr
     for i in 0..n {
         for j in 0..n {
             let want = if i == j { 1.0 } else { 0.0 };
-            if !((check[(i, j)] - want).norm() < 1e-6) {
+            let close = (check[(i, j)] - want).norm() < 1e-6; // false for NaN
+            if !close {
                 return Err(ModalWeightError::Defective);
             }
         }
