@@ -63,9 +63,7 @@ fn std_columns_round_trip_and_follow_select_and_band() {
         .collect();
     let a = a.with_std(sd).unwrap();
     let text = frf_to_csv(&a, &[]);
-    assert!(
-        text.starts_with("freq_hz,ldv/piezo1.re,ldv/piezo1.im,ldv/piezo1.coh,ldv/piezo1.std")
-    );
+    assert!(text.starts_with("freq_hz,ldv/piezo1.re,ldv/piezo1.im,ldv/piezo1.coh,ldv/piezo1.std"));
     let b = parse_frf(&text, p()).unwrap();
     assert_eq!(a, b);
     let s = a
