@@ -117,6 +117,26 @@ fn check_weights(
     Ok(())
 }
 
+/// `sum_i w_i G_i` in the leading block of an `n_aug` square matrix, `G_i = gram(modes[i])`
+/// (n x n); `weights[i]` belongs to `modes[i]`, missing weights are 0.
+fn weighted_sum(
+    modes: &[ModeProjector],
+    weights: &[f64],
+    n_aug: usize,
+    gram: impl Fn(&ModeProjector) -> Mat<f64>,
+) -> Mat<f64> {
+    let mut q = Mat::<f64>::zeros(n_aug, n_aug);
+    for (m, &w) in modes.iter().zip(weights).filter(|(_, w)| **w != 0.0) {
+        let g = gram(m);
+        for i in 0..g.nrows() {
+            for j in 0..g.ncols() {
+                q[(i, j)] += w * g[(i, j)];
+            }
+        }
+    }
+    q
+}
+
 /// `sum_i w_i E_i^T E_i` with `E_i = [C Pi_i, 0]` on an augmented state of `n_aug` entries whose
 /// first `n` are the plant's (module documentation). `weights[i]` belongs to `modes[i]`; missing
 /// weights are 0.
@@ -127,21 +147,10 @@ pub fn output_weight(
     n_aug: usize,
 ) -> Result<Mat<f64>, ModalWeightError> {
     check_weights("mpc.mode_weights", weights, modes.len())?;
-    let n = c.ncols();
-    let mut q = Mat::<f64>::zeros(n_aug, n_aug);
-    for (m, &wi) in modes.iter().zip(weights) {
-        if wi == 0.0 {
-            continue;
-        }
+    Ok(weighted_sum(modes, weights, n_aug, |m| {
         let e = c * &m.projector;
-        let ete = e.transpose() * &e;
-        for i in 0..n {
-            for j in 0..n {
-                q[(i, j)] += wi * ete[(i, j)];
-            }
-        }
-    }
-    Ok(q)
+        e.transpose() * &e
+    }))
 }
 
 /// `sum_i v_i (Pi_i B)(Pi_i B)^T` in the first `n` rows and columns of an `n_aug` square matrix
@@ -153,21 +162,10 @@ pub fn process_noise(
     n_aug: usize,
 ) -> Result<Mat<f64>, ModalWeightError> {
     check_weights("observer.mode_weights", weights, modes.len())?;
-    let n = b.nrows();
-    let mut q = Mat::<f64>::zeros(n_aug, n_aug);
-    for (m, &vi) in modes.iter().zip(weights) {
-        if vi == 0.0 {
-            continue;
-        }
+    Ok(weighted_sum(modes, weights, n_aug, |m| {
         let pb = &m.projector * b;
-        let g = &pb * pb.transpose();
-        for i in 0..n {
-            for j in 0..n {
-                q[(i, j)] += vi * g[(i, j)];
-            }
-        }
-    }
-    Ok(q)
+        &pb * pb.transpose()
+    }))
 }
 
 #[cfg(test)]
