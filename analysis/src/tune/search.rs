@@ -296,8 +296,14 @@ pub fn tune(
     progress: TuneProgress<'_>,
 ) -> Result<TuneResult, TuneError> {
     settings.check()?;
-    let plant_hz = plant.freqs_hz().last().copied().unwrap_or(0.0);
-    if plant_hz < settings.judged_hz.1 * (1.0 - 1e-6) {
+    // the last line may fall short of the band's end by less than two line spacings
+    let f = plant.freqs_hz();
+    let plant_hz = f.last().copied().unwrap_or(0.0);
+    let spacing = match f {
+        [.., a, b] => b - a,
+        _ => 0.0,
+    };
+    if plant_hz + 2.0 * spacing < settings.judged_hz.1 * (1.0 - 1e-9) {
         return Err(TuneError::BandNotMeasured {
             plant_hz,
             judged_hz: settings.judged_hz.1,
