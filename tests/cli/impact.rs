@@ -4,30 +4,11 @@
 //! windows, the exponential window's damping is removed by `avc identify --exp-decay`, and bad
 //! input exits 2 with a named problem.
 
+use crate::common::{avc_text as avc, scratch};
 use avc_ident::frf::read_frf;
-use std::path::PathBuf;
-use std::process::Command;
 
 fn data(name: &str) -> String {
     format!("{}/tests/data/impact/{name}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc-impact-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn avc(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_avc"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 const SETTINGS: [&str; 14] = [
@@ -49,7 +30,7 @@ const SETTINGS: [&str; 14] = [
 
 #[test]
 fn rejects_the_clipped_and_the_double_hit_and_matches_numpy() {
-    let d = scratch("good");
+    let d = scratch("impact", "good");
     let out = d.join("frf.csv");
     let input = data("hammer.csv");
     let mut args = vec![
@@ -123,7 +104,7 @@ fn rejects_the_clipped_and_the_double_hit_and_matches_numpy() {
 
 #[test]
 fn bad_hammer_input_exits_2_with_a_named_problem() {
-    let d = scratch("bad");
+    let d = scratch("impact", "bad");
     let out = d.join("frf.csv");
     let input = data("hammer.csv");
     let quiet = d.join("quiet.csv");

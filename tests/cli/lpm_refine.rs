@@ -2,31 +2,12 @@
 //! damping against the truth), `--refine ml` (cost, mode standard deviations, the ldv/piezo2 zeros
 //! near 50 Hz), and the named errors of the new options.
 
+use crate::common::{avc_text as avc, scratch};
 use avc_analysis::rig::config::RigConfig;
 use avc_analysis::rig::truth::TruthModel;
 use avc_ident::model_io::read_model;
 use avc_ident::zeros::channel_zeros;
 use num_complex::Complex64;
-use std::path::PathBuf;
-use std::process::Command;
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc-lpm-refine-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn avc(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_avc"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn s(p: &std::path::Path) -> &str {
     p.to_str().unwrap()
@@ -55,7 +36,7 @@ fn zero_near_50_hz(model: &avc_ident::lti::StateSpace) -> Complex64 {
 /// residual is missing from a 6-state strictly proper model, see README).
 #[test]
 fn rig_record_through_lpm_gets_mode_1_damping_and_the_50_hz_zero() {
-    let d = scratch("rig");
+    let d = scratch("lpm_refine", "rig");
     let (rec, h1, lpm) = (d.join("rec.csv"), d.join("h1.csv"), d.join("lpm.csv"));
     let (code, _, err) = avc(&[
         "rig",
@@ -147,7 +128,7 @@ fn rig_record_through_lpm_gets_mode_1_damping_and_the_50_hz_zero() {
 /// mode gets a standard deviation.
 #[test]
 fn refine_ml_lowers_the_cost_on_the_rig_plant() {
-    let d = scratch("refine");
+    let d = scratch("lpm_refine", "refine");
     let frf = concat!(env!("CARGO_MANIFEST_DIR"), "/datasets/rig/plant_frf.csv");
     let out_model = d.join("m.json");
     let (code, out, err) = avc(&[
@@ -204,7 +185,7 @@ fn refine_ml_lowers_the_cost_on_the_rig_plant() {
 
 #[test]
 fn new_options_reject_bad_input_with_exit_2() {
-    let d = scratch("bad");
+    let d = scratch("lpm_refine", "bad");
     let frf = concat!(env!("CARGO_MANIFEST_DIR"), "/datasets/rig/plant_frf.csv");
     let m = d.join("m.json");
     let cases: [(&[&str], &str); 3] = [

@@ -13,6 +13,16 @@ pub fn avc(args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// Run `avc` with `args`: its exit code (-1 if killed), stdout and stderr as text.
+pub fn avc_text(args: &[&str]) -> (i32, String, String) {
+    let out = avc(args);
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
 /// The repository root (datasets, reports).
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
