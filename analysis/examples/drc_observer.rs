@@ -85,8 +85,8 @@ impl Controller for Dob {
 
 fn main() {
     let measured = stages::measure().unwrap();
-    let plant = stages::identify(&measured.plant.estimate.frf, stages::PLANT).unwrap();
-    let dist = stages::identify(&measured.disturbance.estimate.frf, stages::DISTURBANCE).unwrap();
+    let plant = stages::identify(measured.plant.estimate.frf(), stages::PLANT).unwrap();
+    let dist = stages::identify(measured.disturbance.estimate.frf(), stages::DISTURBANCE).unwrap();
     let designed = stages::design(&measured.config, &plant.model, &dist.model).unwrap();
     let d = &designed.design;
     let ctx = ExperimentContext::new(&measured.config, d, &BaselineSettings::default()).unwrap();

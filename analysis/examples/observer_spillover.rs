@@ -20,8 +20,8 @@ use avc_control::design::RepetitiveDesign;
 
 fn main() {
     let measured = stages::measure().unwrap();
-    let plant = stages::identify(&measured.plant.estimate.frf, stages::PLANT).unwrap();
-    let dist = stages::identify(&measured.disturbance.estimate.frf, stages::DISTURBANCE).unwrap();
+    let plant = stages::identify(measured.plant.estimate.frf(), stages::PLANT).unwrap();
+    let dist = stages::identify(measured.disturbance.estimate.frf(), stages::DISTURBANCE).unwrap();
     let designed = stages::design(&measured.config, &plant.model, &dist.model).unwrap();
     for rf in std::env::args().skip(1).map(|s| s.parse::<f64>().unwrap()) {
         let mut config = designed.design.config.clone();

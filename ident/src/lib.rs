@@ -15,6 +15,7 @@
 //! - [`spectral`]: Welch cross-spectral matrices, H1/H2, coherence, their standard deviation
 //!   ([`window`]: the windows);
 //! - [`lpm`]: the Local Polynomial Method, a leakage-free FRF and its noise variance;
+//! - [`periodic`]: the FRF of periodic (multisine) excitation, its noise from the period spread;
 //! - [`table`]: the numeric CSV layer both files share;
 //! - [`uff`]: Universal File Format dataset 58 (ASCII and binary 58b), read and write;
 //! - [`mat`]: MATLAB MAT v5 reader (numeric, char, struct and cell arrays);
@@ -38,12 +39,15 @@ pub mod mat;
 pub mod modal;
 pub mod model_io;
 pub mod names;
+pub mod periodic;
 pub mod pole_residue;
 pub mod record;
 pub mod refine;
 pub mod spectral;
 pub mod subspace;
 pub mod table;
+#[cfg(test)]
+mod test_filters;
 pub mod uff;
 pub mod window;
 pub mod zeros;

@@ -48,10 +48,6 @@ pub const MAX_DEGREE: usize = 6;
 /// Why an LPM estimate cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LpmError {
-    #[error("at least one excitation and one response are needed")]
-    NoPairs,
-    #[error("channel `{0}` is named more than once among excitations and responses")]
-    DuplicatedChannel(String),
     #[error("LPM half-width must be at least 1, found 0")]
     ZeroHalfWidth,
     #[error("LPM degree {0} is above the largest supported, {MAX_DEGREE}")]
@@ -183,20 +179,10 @@ pub fn estimate_frf_lpm(
     fmin: Option<f64>,
     fmax: Option<f64>,
 ) -> Result<LpmEstimate, LpmError> {
-    if excitations.is_empty() || responses.is_empty() {
-        return Err(LpmError::NoPairs);
-    }
-    let names: Vec<&str> = excitations.iter().chain(responses).copied().collect();
-    if let Some(i) = (1..names.len()).find(|&i| names[..i].contains(&names[i])) {
-        return Err(LpmError::DuplicatedChannel(names[i].to_string()));
-    }
+    let channels = rec.pair_channels(excitations, responses)?;
     let (m, p) = (excitations.len(), responses.len());
     let dof = config.dof(m)?;
     let half = config.half_width_for(m);
-    let channels = names
-        .iter()
-        .map(|n| rec.channel(n))
-        .collect::<Result<Vec<_>, _>>()?;
     let len = rec.len();
     let df_hz = rec.fs_hz() / len as f64;
     let last = len / 2;
@@ -512,49 +498,9 @@ fn cholesky_in_place(a: &mut [Complex64], n: usize, tol: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_filters::{resonance, Filter};
     use rand::{Rng, SeedableRng};
     use rand_distr::StandardNormal;
-
-    /// `y = (b / a)(q^-1) u` from rest (so the record holds a transient), and `G(e^{j w})`.
-    struct Filter {
-        b: Vec<f64>,
-        a: Vec<f64>,
-    }
-
-    impl Filter {
-        fn run(&self, u: &[f64]) -> Vec<f64> {
-            let mut y = vec![0.0; u.len()];
-            for t in 0..u.len() {
-                let mut v = 0.0;
-                for (i, bi) in self.b.iter().enumerate() {
-                    if t >= i {
-                        v += bi * u[t - i];
-                    }
-                }
-                for (i, ai) in self.a.iter().enumerate().skip(1) {
-                    if t >= i {
-                        v -= ai * y[t - i];
-                    }
-                }
-                y[t] = v / self.a[0];
-            }
-            y
-        }
-        fn g(&self, f_over_fs: f64) -> Complex64 {
-            let z1 = Complex64::from_polar(1.0, -2.0 * std::f64::consts::PI * f_over_fs);
-            let poly = |c: &[f64]| c.iter().rev().fold(Complex64::ZERO, |acc, &v| acc * z1 + v);
-            poly(&self.b) / poly(&self.a)
-        }
-    }
-
-    /// A lightly damped resonance at `f` (fraction of fs) with pole radius `r`.
-    fn resonance(f: f64, r: f64, gain: f64) -> Filter {
-        let c = (2.0 * std::f64::consts::PI * f).cos();
-        Filter {
-            b: vec![gain, 0.5 * gain],
-            a: vec![1.0, -2.0 * r * c, r * r],
-        }
-    }
 
     /// Two inputs, one output: `y = G1 u1 + G2 u2 + noise`, a one-shot record (not periodic).
     fn record(n: usize, noise: f64, seed: u64) -> (TimeRecord, [Filter; 2]) {
@@ -689,7 +635,10 @@ mod tests {
         );
         assert!(e.to_string().contains("too few lines"));
         let e = estimate_frf_lpm(&rec, &["u1"], &["u1"], &c, None, None).unwrap_err();
-        assert_eq!(e, LpmError::DuplicatedChannel("u1".into()));
+        assert_eq!(
+            e,
+            LpmError::Record(RecordError::DuplicatedChannel("u1".into()))
+        );
         let zero = TimeRecord::new(
             1.0,
             0.0,

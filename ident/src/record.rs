@@ -53,6 +53,12 @@ pub enum RecordError {
         index: usize,
         value: f64,
     },
+    /// An estimate needs at least one excitation and one response.
+    #[error("at least one excitation and one response are needed")]
+    NoPairs,
+    /// A channel is named twice among the excitations and responses of an estimate.
+    #[error("channel `{0}` is named more than once among excitations and responses")]
+    DuplicatedChannel(String),
     /// A requested channel does not exist.
     #[error("unknown channel `{name}` (the record has: {available})")]
     UnknownChannel { name: String, available: String },
@@ -160,6 +166,23 @@ impl TimeRecord {
                 name: name.to_string(),
                 available: self.names.join(", "),
             })
+    }
+
+    /// The samples of the excitations, then of the responses, of an FRF estimate: at least one
+    /// of each, every name known and used once.
+    pub fn pair_channels(
+        &self,
+        excitations: &[&str],
+        responses: &[&str],
+    ) -> Result<Vec<&[f64]>, RecordError> {
+        if excitations.is_empty() || responses.is_empty() {
+            return Err(RecordError::NoPairs);
+        }
+        let names: Vec<&str> = excitations.iter().chain(responses).copied().collect();
+        if let Some(i) = (1..names.len()).find(|&i| names[..i].contains(&names[i])) {
+            return Err(RecordError::DuplicatedChannel(names[i].to_string()));
+        }
+        names.iter().map(|n| self.channel(n)).collect()
     }
 }
 

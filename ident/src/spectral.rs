@@ -61,8 +61,6 @@ pub enum SpectralError {
         len: usize,
         expected: usize,
     },
-    #[error("channel `{0}` is named more than once among excitations and responses")]
-    DuplicatedChannel(String),
     #[error("at least one excitation and one response are needed")]
     NoPairs,
     #[error("H2 needs one excitation or as many responses as excitations (m = {m}, p = {p})")]
@@ -455,7 +453,7 @@ impl CrossSpectra {
         let mut out = Vec::with_capacity(self.freqs_hz.len());
         for (k, &f) in self.freqs_hz.iter().enumerate() {
             fill(k, &mut a, &mut b);
-            if !solve_in_place(&mut a, m, &mut b, p) {
+            if !crate::linalg::solve_complex_in_place(&mut a, m, &mut b, p) {
                 return Err(SpectralError::Singular { freq_hz: f });
             }
             out.push(Mat::from_fn(p, m, |o, i| b[i * p + o]));
@@ -527,7 +525,7 @@ pub fn welch_std(
                     };
                 }
             }
-            let ok = solve_in_place(&mut a, m, &mut inv, m);
+            let ok = crate::linalg::solve_complex_in_place(&mut a, m, &mut inv, m);
             Mat::from_fn(y.len(), m, |o, i| {
                 let residual = (1.0 - mc[o][k]).max(0.0) * cs.auto(y[o], k);
                 let v = residual * inv[i * m + i].re / n_d;
@@ -539,49 +537,6 @@ pub fn welch_std(
             })
         })
         .collect()
-}
-
-/// Solve `a z = b` in place (`a` n x n, `b` n x r, both row-major; `z` overwrites `b`) by
-/// Gaussian elimination with partial pivoting. False when a pivot is zero or not finite.
-fn solve_in_place(a: &mut [Complex64], n: usize, b: &mut [Complex64], r: usize) -> bool {
-    for col in 0..n {
-        let piv = (col..n)
-            .max_by(|&i, &j| a[i * n + col].norm().total_cmp(&a[j * n + col].norm()))
-            .unwrap_or(col);
-        let pv = a[piv * n + col];
-        if pv.norm() == 0.0 || !pv.norm().is_finite() {
-            return false;
-        }
-        if piv != col {
-            for j in 0..n {
-                a.swap(piv * n + j, col * n + j);
-            }
-            for j in 0..r {
-                b.swap(piv * r + j, col * r + j);
-            }
-        }
-        for i in col + 1..n {
-            let f = a[i * n + col] / pv;
-            for j in col..n {
-                let t = a[col * n + j];
-                a[i * n + j] -= f * t;
-            }
-            for j in 0..r {
-                let t = b[col * r + j];
-                b[i * r + j] -= f * t;
-            }
-        }
-    }
-    for col in (0..n).rev() {
-        for j in 0..r {
-            let mut s = b[col * r + j];
-            for c in col + 1..n {
-                s -= a[col * n + c] * b[c * r + j];
-            }
-            b[col * r + j] = s / a[col * n + col];
-        }
-    }
-    b.iter().all(|v| v.re.is_finite() && v.im.is_finite())
 }
 
 /// Which FRF estimator.
@@ -635,22 +590,12 @@ pub fn estimate_frf(
     fmin: Option<f64>,
     fmax: Option<f64>,
 ) -> Result<FrfEstimate, SpectralError> {
-    if excitations.is_empty() || responses.is_empty() {
-        return Err(SpectralError::NoPairs);
-    }
-    let names: Vec<&str> = excitations.iter().chain(responses).copied().collect();
-    if let Some(i) = (1..names.len()).find(|&i| names[..i].contains(&names[i])) {
-        return Err(SpectralError::DuplicatedChannel(names[i].to_string()));
-    }
-    let channels = names
-        .iter()
-        .map(|n| rec.channel(n))
-        .collect::<Result<Vec<_>, _>>()?;
+    let channels = rec.pair_channels(excitations, responses)?;
     let mut welch = Welch::new(rec.fs_hz(), config)?;
     let cs = welch.cross_spectra(&channels)?.band(fmin, fmax)?;
     let m = excitations.len();
     let x: Vec<usize> = (0..m).collect();
-    let y: Vec<usize> = (m..names.len()).collect();
+    let y: Vec<usize> = (m..channels.len()).collect();
     let h1 = cs.h1(&x, &y)?;
     let multiple_coherence = cs.multiple_coherence(&x, &y, &h1);
     let h = match estimator {

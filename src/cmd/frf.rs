@@ -1,23 +1,28 @@
-//! `avc frf`: time records -> FRF (Welch H1/H2 with coherence, or the Local Polynomial Method).
+//! `avc frf`: time records -> FRF (Welch H1/H2 with coherence, the Local Polynomial Method, or
+//! periodic excitation).
 
 use super::input::{FormatArg, MatArgs};
 use super::CmdResult;
 use avc_ident::frf::write_frf;
 use avc_ident::import::read_record;
 use avc_ident::lpm::{estimate_frf_lpm, LpmConfig, DEFAULT_DEGREE};
+use avc_ident::periodic::{estimate_frf_periodic, PeriodicConfig};
 use avc_ident::record::TimeRecord;
 use avc_ident::spectral::{estimate_frf, Detrend, Estimator, Overlap, WelchConfig};
 use avc_ident::window::{enbw_bins, Window};
 use std::path::PathBuf;
 
-/// Estimate FRFs from a time record: Welch averaging (scipy `csd` conventions) with coherence, or
+/// Estimate FRFs from a time record: Welch averaging (scipy `csd` conventions) with coherence,
 /// the Local Polynomial Method on the whole record (no window, leakage removed, the standard
-/// deviation of every line).
+/// deviation of every line), or periodic excitation (multisines: whole periods, no window, the
+/// standard deviation from the spread between periods).
 ///
 /// Examples: `avc frf --input run.csv --excitation shaker --response ldv --nperseg 16384
 /// --overlap 0.6667 --window hann --estimator h1 --fmin 0 --fmax 800 -o frf.csv`;
 /// `avc frf --input rec.csv --excitation piezo1,piezo2,shaker --response ldv --estimator lpm
-/// --fmin 1 --fmax 250 -o frf_lpm.csv`
+/// --fmin 1 --fmax 250 -o frf_lpm.csv`;
+/// `avc frf --input ms.csv --excitation piezo1,piezo2,shaker --response ldv --estimator periodic
+/// --period 16384 --fmax 800 -o frf_ms.csv`
 #[derive(clap::Args)]
 pub struct Args {
     /// Time record: CSV (`time_s` or `k` + `# fs_hz=` first column, one column per channel),
@@ -52,10 +57,22 @@ pub struct Args {
     #[arg(long, default_value = "constant")]
     detrend: Detrend,
     /// h1 (output noise), h2 (input noise; one excitation or as many responses as excitations),
-    /// or lpm: the Local Polynomial Method (Pintelon et al. 2010) on the DFT of the whole record,
-    /// every DFT line in the band, with `.std` columns; the Welch settings do not apply.
+    /// lpm: the Local Polynomial Method (Pintelon et al. 2010) on the DFT of the whole record,
+    /// every DFT line in the band, with `.std` columns; or periodic: a record of whole periods of
+    /// a periodic excitation (`--period`, `--blocks`), the excited lines with `.std` columns. The
+    /// Welch settings apply to h1 and h2 only.
     #[arg(long, default_value = "h1")]
     estimator: EstimatorArg,
+    /// Periodic: samples per period (the line spacing is fs / period).
+    #[arg(long, required_if_eq("estimator", "periodic"))]
+    period: Option<usize>,
+    /// Periodic: blocks of equal length into which the record divides, each with its own
+    /// excitation (at least one per excitation channel; default: one per excitation channel).
+    #[arg(long)]
+    blocks: Option<usize>,
+    /// Periodic: periods dropped at the start of every block (the transient).
+    #[arg(long, default_value_t = 1)]
+    transient_periods: usize,
     /// LPM: polynomial degree R of the FRF and of the transient over the local window.
     #[arg(long, default_value_t = DEFAULT_DEGREE)]
     lpm_degree: usize,
@@ -64,7 +81,7 @@ pub struct Args {
     #[arg(long)]
     lpm_half_width: Option<usize>,
     /// Welch: also write the standard deviation of every line (`.std`, Bendat & Piersol, from the
-    /// multiple coherence and the independent averages). Always written by lpm.
+    /// multiple coherence and the independent averages). Always written by lpm and periodic.
     #[arg(long)]
     std: bool,
     /// Lowest frequency kept, Hz.
@@ -82,11 +99,12 @@ fn strs(v: &[String]) -> Vec<&str> {
     v.iter().map(String::as_str).collect()
 }
 
-/// `--estimator`: a Welch estimator or the LPM.
+/// `--estimator`: a Welch estimator, the LPM or periodic excitation.
 #[derive(Clone, Copy, Debug)]
 enum EstimatorArg {
     Welch(Estimator),
     Lpm,
+    Periodic,
 }
 
 impl std::str::FromStr for EstimatorArg {
@@ -94,10 +112,11 @@ impl std::str::FromStr for EstimatorArg {
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
             "lpm" | "LPM" => Ok(Self::Lpm),
+            "periodic" => Ok(Self::Periodic),
             _ => s
                 .parse()
                 .map(Self::Welch)
-                .map_err(|_| format!("unknown estimator `{s}` (expected h1, h2 or lpm)")),
+                .map_err(|_| format!("unknown estimator `{s}` (expected h1, h2, lpm or periodic)")),
         }
     }
 }
@@ -108,6 +127,71 @@ pub fn run(a: Args) -> CmdResult {
     match a.estimator {
         EstimatorArg::Welch(estimator) => welch(&a, &rec, estimator),
         EstimatorArg::Lpm => lpm(&a, &rec),
+        EstimatorArg::Periodic => periodic(&a, &rec),
+    }
+}
+
+fn periodic(a: &Args, rec: &TimeRecord) -> CmdResult {
+    let config = PeriodicConfig {
+        period: a.period.ok_or("--estimator periodic needs --period")?,
+        blocks: a.blocks.unwrap_or(a.excitation.len()),
+        transient_periods: a.transient_periods,
+    };
+    let est = estimate_frf_periodic(
+        rec,
+        &strs(&a.excitation),
+        &strs(&a.response),
+        &config,
+        a.fmin,
+        a.fmax,
+    )
+    .map_err(|e| format!("{}: {e}", a.input.display()))?;
+    let f = est.frf.freqs_hz();
+    let settings = format!(
+        "avc frf: periodic from {}, fs_hz={}, samples={}, period={}, blocks={}, transient_periods={}, periods_used={}",
+        a.input.display(),
+        rec.fs_hz(),
+        rec.len(),
+        config.period,
+        est.blocks,
+        config.transient_periods,
+        est.periods
+    );
+    write_frf(
+        &est.frf,
+        &a.out,
+        &[
+            &settings,
+            "periodic excitation: period-averaged DFTs, no window; .std = standard deviation of the complex estimate from the spread between periods",
+        ],
+    )?;
+    println!(
+        "wrote {}: {} x {} FRF (periodic, {} block(s) of {} periods used), df = {} Hz, {} to {} Hz ({} excited lines, {} unexcited left out)",
+        a.out.display(),
+        est.frf.noutputs(),
+        est.frf.ninputs(),
+        est.blocks,
+        est.periods,
+        est.df_hz,
+        f[0],
+        f[f.len() - 1],
+        f.len(),
+        est.unexcited_lines,
+    );
+    print_noise(est.frf.outputs(), &est.relative_noise);
+    Ok(())
+}
+
+/// The median and largest noise-to-response ratio of every response.
+fn print_noise(outputs: &[String], relative_noise: &[Vec<f64>]) {
+    for (y, noise) in outputs.iter().zip(relative_noise) {
+        let mut v: Vec<f64> = noise.clone();
+        v.sort_by(f64::total_cmp);
+        println!(
+            "  noise/response {y}: median {:.3e}, max {:.3e}",
+            v[v.len() / 2],
+            v[v.len() - 1]
+        );
     }
 }
 
@@ -156,15 +240,7 @@ fn lpm(a: &Args, rec: &TimeRecord) -> CmdResult {
         f[f.len() - 1],
         f.len(),
     );
-    for (y, noise) in est.frf.outputs().iter().zip(&est.relative_noise) {
-        let mut v: Vec<f64> = noise.clone();
-        v.sort_by(f64::total_cmp);
-        println!(
-            "  noise/response {y}: median {:.3e}, max {:.3e}",
-            v[v.len() / 2],
-            v[v.len() - 1]
-        );
-    }
+    print_noise(est.frf.outputs(), &est.relative_noise);
     Ok(())
 }
 

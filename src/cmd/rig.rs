@@ -4,8 +4,8 @@
 use super::CmdResult;
 use avc_analysis::rig::config::RigConfig;
 use avc_analysis::rig::dataset::dataset_files;
-use avc_analysis::rig::excitation::Band;
-use avc_analysis::rig::measure::{describe, ExcitationPath, Experiment};
+use avc_analysis::rig::excitation::{Band, Grid};
+use avc_analysis::rig::measure::{describe, Estimate, ExcitationPath, Experiment, Signal};
 use avc_analysis::rig::truth::TruthModel;
 use avc_ident::frf::write_frf;
 use avc_ident::fsio::{ensure_not_input, write_atomic};
@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 /// Examples:
 /// `avc rig export -o truth.json`;
 /// `avc rig measure --path disturbance --band 0:800 --averages 60 --seed 1 -o frf.csv`;
+/// `avc rig measure --path plant --band 0:800 --excitation multisine --periods 4 -o plant.csv`;
 /// `avc rig dataset -o datasets/rig`
 #[derive(clap::Args)]
 pub struct Args {
@@ -46,8 +47,10 @@ struct ExportArgs {
     out: PathBuf,
 }
 
-/// Measure an FRF on the rig: band-limited random excitation, fs = 2048 Hz, Hann, 16384-sample
-/// segments (6400 lines), 66.67 % overlap, H1 to the LDV.
+/// Measure an FRF on the rig at fs = 2048 Hz to the LDV: band-limited random excitation with
+/// Welch H1 (Hann, 16384-sample segments: 6400 lines of 0.125 Hz, 66.67 % overlap), or random-phase
+/// multisines on the same lines (one block per driven input with orthogonal phases, 1 transient
+/// period of 8 s dropped per block, the FRF from the period averages: no leakage, `.std` columns).
 ///
 /// Example: `avc rig measure --path plant --band 0:250 --averages 60 --seed 1 -o plant.csv --record rec.csv`
 #[derive(clap::Args)]
@@ -58,9 +61,19 @@ struct MeasureArgs {
     /// Excited band F0:F1 in Hz (DC is never excited).
     #[arg(long, default_value = "0:800")]
     band: String,
-    /// Number of Welch averages (sets the record length: 16384 + (N - 1) 5461 samples).
+    /// random (band-limited Gaussian noise, Welch H1) or multisine (periodic, leakage-free).
+    #[arg(long, default_value = "random")]
+    excitation: ExcitationArg,
+    /// Random: number of Welch averages (sets the record length: 16384 + (N - 1) 5461 samples).
     #[arg(long, default_value_t = 60)]
     averages: usize,
+    /// Multisine: periods used per block (each 8 s; one block per driven input, plus one
+    /// transient period each).
+    #[arg(long, default_value_t = 4)]
+    periods: usize,
+    /// Multisine: full (every line of the band) or odd (odd lines only) grid.
+    #[arg(long, default_value = "full")]
+    grid: Grid,
     /// Seed of the excitation and noise generators.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -134,12 +147,41 @@ fn export(a: ExportArgs) -> CmdResult {
     Ok(())
 }
 
+/// `--excitation`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum ExcitationArg {
+    Random,
+    Multisine,
+}
+
+impl std::str::FromStr for ExcitationArg {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "random" => Ok(Self::Random),
+            "multisine" => Ok(Self::Multisine),
+            _ => Err(format!(
+                "unknown excitation `{s}` (expected random or multisine)"
+            )),
+        }
+    }
+}
+
 fn measure(a: MeasureArgs) -> CmdResult {
     let config = load(&a.config)?;
+    let signal = match a.excitation {
+        ExcitationArg::Random => Signal::Random {
+            averages: a.averages,
+        },
+        ExcitationArg::Multisine => Signal::Multisine {
+            grid: a.grid,
+            periods: a.periods,
+        },
+    };
     let experiment = Experiment {
         path: a.path,
         band: Band::parse(&a.band)?,
-        averages: a.averages,
+        signal,
         seed: a.seed,
     };
     let ins = inputs(&a.config);
@@ -149,23 +191,43 @@ fn measure(a: MeasureArgs) -> CmdResult {
     }
     let m = experiment.run(&config)?;
     let about = describe(&config, &experiment);
-    write_frf(&m.estimate.frf, &a.out, &[&about])?;
+    write_frf(m.estimate.frf(), &a.out, &[&about])?;
     if let Some(r) = &a.record {
         write_record(&m.record, r, &[&about])?;
         println!("wrote {} ({} samples)", r.display(), m.record.len());
     }
-    let coh = &m.estimate.multiple_coherence[0];
-    let mut sorted: Vec<f64> = coh.iter().copied().filter(|c| c.is_finite()).collect();
-    sorted.sort_by(f64::total_cmp);
-    println!(
-        "wrote {} ({} lines, {} averages, df = {} Hz; multiple coherence min {:.3}, median {:.4})",
-        a.out.display(),
-        m.estimate.frf.nfreqs(),
-        m.estimate.averages,
-        m.estimate.df_hz,
-        sorted.first().copied().unwrap_or(f64::NAN),
-        sorted.get(sorted.len() / 2).copied().unwrap_or(f64::NAN)
-    );
+    let sorted = |v: &[f64]| {
+        let mut s: Vec<f64> = v.iter().copied().filter(|c| c.is_finite()).collect();
+        s.sort_by(f64::total_cmp);
+        s
+    };
+    match &m.estimate {
+        Estimate::Welch(e) => {
+            let coh = sorted(&e.multiple_coherence[0]);
+            println!(
+                "wrote {} ({} lines, {} averages, df = {} Hz; multiple coherence min {:.3}, median {:.4})",
+                a.out.display(),
+                e.frf.nfreqs(),
+                e.averages,
+                e.df_hz,
+                coh.first().copied().unwrap_or(f64::NAN),
+                coh.get(coh.len() / 2).copied().unwrap_or(f64::NAN)
+            );
+        }
+        Estimate::Periodic(e) => {
+            let noise = sorted(&e.relative_noise[0]);
+            println!(
+                "wrote {} ({} excited lines, {} block(s) of {} periods, df = {} Hz; noise/response median {:.2e}, max {:.2e})",
+                a.out.display(),
+                e.frf.nfreqs(),
+                e.blocks,
+                e.periods,
+                e.df_hz,
+                noise.get(noise.len() / 2).copied().unwrap_or(f64::NAN),
+                noise.last().copied().unwrap_or(f64::NAN)
+            );
+        }
+    }
     Ok(())
 }
 

@@ -81,3 +81,94 @@ fn bad_configuration_is_one_line_and_exit_2() {
         &["bad.toml", "patches[0].start_m", "outside the beam"],
     );
 }
+
+/// `rig measure --excitation multisine` and `avc frf --estimator periodic` on its record give the
+/// same FRF (one estimator, two doors), with `.std` columns and the multisine's lines only; a
+/// layout that does not divide the record is refused.
+#[test]
+fn multisine_record_gives_the_same_frf_through_avc_frf() {
+    use crate::common::{arg, assert_refused, avc, scratch};
+    let d = scratch("rig", "multisine");
+    let (frf, rec, again) = (d.join("frf.csv"), d.join("rec.csv"), d.join("again.csv"));
+    let run = avc(&[
+        "rig",
+        "measure",
+        "--path",
+        "disturbance",
+        "--band",
+        "100:300",
+        "--excitation",
+        "multisine",
+        "--grid",
+        "odd",
+        "--periods",
+        "2",
+        "-o",
+        arg(&frf),
+        "--record",
+        arg(&rec),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(stdout.contains("1 block(s) of 2 periods"), "{stdout}");
+    let measured = avc_ident::frf::read_frf(&frf).unwrap();
+    // Odd lines of 0.125 Hz in (100, 300] Hz: 100.125, 100.375, ..., 299.875.
+    assert_eq!(measured.nfreqs(), 800);
+    assert!(measured.std().is_some());
+    let run = avc(&[
+        "frf",
+        "--input",
+        arg(&rec),
+        "--excitation",
+        "shaker",
+        "--response",
+        "ldv",
+        "--estimator",
+        "periodic",
+        "--period",
+        "16384",
+        "--fmin",
+        "0.125",
+        "--fmax",
+        "300",
+        "-o",
+        arg(&again),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let again = avc_ident::frf::read_frf(&again).unwrap();
+    assert_eq!(again.freqs_hz(), measured.freqs_hz());
+    for (a, b) in again.h().iter().zip(measured.h()) {
+        assert!((a[(0, 0)] - b[(0, 0)]).norm() <= 1e-12 * b[(0, 0)].norm());
+    }
+    let bad = avc(&[
+        "frf",
+        "--input",
+        arg(&rec),
+        "--excitation",
+        "shaker",
+        "--response",
+        "ldv",
+        "--estimator",
+        "periodic",
+        "--period",
+        "10000",
+        "-o",
+        arg(&d.join("bad.csv")),
+    ]);
+    assert_refused(
+        &bad,
+        &[
+            "rec.csv",
+            "not 1 block(s) of whole periods of 10000 samples",
+        ],
+    );
+    assert!(!d.join("bad.csv").exists());
+}

@@ -149,9 +149,9 @@ pub fn run_paper(
     clock.lap("measure");
 
     progress("identify", 0, 2);
-    let plant = stages::identify(&measured.plant.estimate.frf, stages::PLANT)?;
+    let plant = stages::identify(measured.plant.estimate.frf(), stages::PLANT)?;
     progress("identify", 1, 2);
-    let dist = stages::identify(&measured.disturbance.estimate.frf, stages::DISTURBANCE)?;
+    let dist = stages::identify(measured.disturbance.estimate.frf(), stages::DISTURBANCE)?;
     progress("identify", 2, 2);
     clock.lap("identify");
 

@@ -14,7 +14,7 @@
 
 use super::config::RigConfig;
 use super::excitation::Band;
-use super::measure::{describe, ExcitationPath, Experiment, MeasureError, Measurement};
+use super::measure::{describe, ExcitationPath, Experiment, MeasureError, Measurement, Signal};
 use super::truth::TruthModel;
 use avc_ident::frf::frf_to_csv;
 use avc_ident::model_io::model_to_json;
@@ -24,7 +24,7 @@ use avc_ident::record::{record_to_csv, TimeRecord};
 pub const PLANT: Experiment = Experiment {
     path: ExcitationPath::Plant,
     band: Band { f0: 0.0, f1: 250.0 },
-    averages: 60,
+    signal: Signal::Random { averages: 60 },
     seed: 1,
 };
 
@@ -32,7 +32,7 @@ pub const PLANT: Experiment = Experiment {
 pub const DISTURBANCE: Experiment = Experiment {
     path: ExcitationPath::Disturbance,
     band: Band { f0: 0.0, f1: 800.0 },
-    averages: 60,
+    signal: Signal::Random { averages: 60 },
     seed: 2,
 };
 
@@ -71,7 +71,7 @@ pub fn dataset_files() -> Result<Vec<DatasetFile>, MeasureError> {
     let frf_file = |e: &Experiment, m: &Measurement| {
         let about = describe(&config, e);
         frf_to_csv(
-            &m.estimate.frf,
+            m.estimate.frf(),
             &[
                 &about,
                 &made,

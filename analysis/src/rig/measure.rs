@@ -1,9 +1,16 @@
-//! Measurement experiments on the rig: band-limited random excitation, a record of the
-//! excitation and the sensors, and the FRF estimated from it like the paper's (section 3).
+//! Measurement experiments on the rig: band-limited random or multisine excitation, a record of
+//! the excitation and the sensors, and the FRF estimated from it like the paper's (section 3), or
+//! leakage-free from whole periods.
 //!
-//! **Excitation and response.** Each driven input gets an independent periodic band-limited
-//! Gaussian signal ([`band_limited_noise`], rms from `[excitation]`) whose period is the whole
-//! record. The truth model's response is synthesised as the exact continuous steady state
+//! **Excitation and response.** [`Signal::Random`]: each driven input gets an independent
+//! band-limited Gaussian signal ([`band_limited_noise`], rms from `[excitation]`) whose period is
+//! the whole record, and the FRF is Welch H1 like the paper's. [`Signal::Multisine`]: the `m`
+//! driven inputs get random-phase multisines of [`MULTISINE_PERIOD`] samples (the Welch plan's
+//! 0.125 Hz lines) in `m` blocks with orthogonal phase turns ([`Multisine`]), each block
+//! [`TRANSIENT_PERIODS`] + `periods` periods, and the FRF comes from the period averages
+//! (`ident::periodic`: no window, no leakage, the standard deviation of every line). The record
+//! is periodic as a whole, so the switch from the last block to the first is a transient like the
+//! others. The truth model's response is synthesised as the exact continuous steady state
 //! ([`periodic_response`]), not by time stepping: the DAQ's output samples are taken as the samples
 //! of a band-limited continuous drive, so the measured FRF estimates the continuous `G(j w)` itself
 //! (a zero-order-held drive would measure the ZOH-discretised model instead, 2.4 dB and 70 degrees
@@ -29,11 +36,13 @@
 //! 1 the noise, so the same seed always gives the same bytes.
 
 use super::config::{RigConfig, Structure};
-use super::excitation::{band_limited_noise, Band, BandError};
+use super::excitation::{band_limited_noise, Band, BandError, Grid, Multisine};
 use super::hardware::{add_noise, Converter, Sensor};
 use super::response::periodic_response;
 use super::truth::{TruthError, TruthModel, LDV, SHAKER};
+use avc_ident::frf::Frf;
 use avc_ident::lti::LtiError;
+use avc_ident::periodic::{estimate_frf_periodic, PeriodicConfig, PeriodicError, PeriodicEstimate};
 use avc_ident::record::{RecordError, TimeRecord};
 use avc_ident::spectral::{
     estimate_frf, Detrend, Estimator, FrfEstimate, Overlap, SpectralError, WelchConfig,
@@ -78,12 +87,29 @@ impl std::str::FromStr for ExcitationPath {
     }
 }
 
-/// One measurement: what to drive, in which band, how many averages, which seed.
+/// Samples per multisine period: the Welch plan's segment, 0.125 Hz lines at 2048 Hz (8 s).
+pub const MULTISINE_PERIOD: usize = 16384;
+
+/// Multisine periods dropped at the start of every block: 8 s, over 5.9 time constants of the
+/// first mode (16 Hz, zeta 0.73 %: 1.36 s), so the transient left is below -50 dB.
+pub const TRANSIENT_PERIODS: usize = 1;
+
+/// The excitation signal of an experiment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Signal {
+    /// Band-limited Gaussian noise, Welch H1 with this many averages (sets the record length:
+    /// `16384 + (N - 1) 5461` samples).
+    Random { averages: usize },
+    /// Random-phase multisines on a grid, this many periods used per block.
+    Multisine { grid: Grid, periods: usize },
+}
+
+/// One measurement: what to drive, in which band, with which signal, which seed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Experiment {
     pub path: ExcitationPath,
     pub band: Band,
-    pub averages: usize,
+    pub signal: Signal,
     pub seed: u64,
 }
 
@@ -94,6 +120,10 @@ pub enum MeasureError {
     Band(#[from] BandError),
     #[error("averages must be at least 1")]
     ZeroAverages,
+    #[error("a multisine needs at least 2 periods per block (for the noise estimate), found {0}")]
+    TooFewPeriods(usize),
+    #[error(transparent)]
+    Periodic(#[from] PeriodicError),
     #[error(transparent)]
     Truth(#[from] TruthError),
     #[error(transparent)]
@@ -104,19 +134,44 @@ pub enum MeasureError {
     Spectral(#[from] SpectralError),
 }
 
+/// The FRF estimate of a measurement, by signal.
+#[derive(Debug, Clone)]
+pub enum Estimate {
+    Welch(FrfEstimate),
+    Periodic(PeriodicEstimate),
+}
+
+impl Estimate {
+    /// The measured FRF.
+    pub fn frf(&self) -> &Frf {
+        match self {
+            Self::Welch(e) => &e.frf,
+            Self::Periodic(e) => &e.frf,
+        }
+    }
+}
+
 /// A record and the FRF measured from it.
 #[derive(Debug, Clone)]
 pub struct Measurement {
     pub record: TimeRecord,
-    pub estimate: FrfEstimate,
+    pub estimate: Estimate,
 }
 
 impl Experiment {
-    /// Samples needed for `averages` segments of the paper's plan.
-    pub fn record_len(&self) -> usize {
-        let w = paper_welch();
-        let step = w.nperseg - w.noverlap().expect("the paper's plan is valid");
-        w.nperseg + (self.averages.max(1) - 1) * step
+    /// Samples of the record: `averages` segments of the paper's plan, or the multisine blocks
+    /// (one per driven input) of `TRANSIENT_PERIODS + periods` periods.
+    pub fn record_len(&self, driven: usize) -> usize {
+        match self.signal {
+            Signal::Random { averages } => {
+                let w = paper_welch();
+                let step = w.nperseg - w.noverlap().expect("the paper's plan is valid");
+                w.nperseg + (averages.max(1) - 1) * step
+            }
+            Signal::Multisine { periods, .. } => {
+                driven * (TRANSIENT_PERIODS + periods) * MULTISINE_PERIOD
+            }
+        }
     }
 
     /// Names of the driven inputs of the truth model.
@@ -136,14 +191,29 @@ impl Experiment {
         config: &RigConfig,
     ) -> Result<TimeRecord, MeasureError> {
         self.band.check(FS_HZ)?;
-        if self.averages == 0 {
-            return Err(MeasureError::ZeroAverages);
+        match self.signal {
+            Signal::Random { averages: 0 } => return Err(MeasureError::ZeroAverages),
+            Signal::Multisine { periods, .. } if periods < 2 => {
+                return Err(MeasureError::TooFewPeriods(periods))
+            }
+            _ => {}
         }
-        let n = self.record_len();
+        let driven = self.driven(truth);
+        let n = self.record_len(driven.len());
         let mut excitation_rng = ChaCha8Rng::seed_from_u64(self.seed);
         let mut noise_rng = ChaCha8Rng::seed_from_u64(self.seed);
         noise_rng.set_stream(1);
-        let driven = self.driven(truth);
+        let multisine = match self.signal {
+            Signal::Multisine { grid, .. } => Some(Multisine::new(
+                MULTISINE_PERIOD,
+                FS_HZ,
+                self.band,
+                grid,
+                driven.len(),
+                &mut excitation_rng,
+            )),
+            Signal::Random { .. } => None,
+        };
         let converter = Converter::new(&config.daq);
         let limit = config.piezo_input_limit_v();
         let noise = &config.noise;
@@ -156,10 +226,18 @@ impl Experiment {
             } else {
                 (config.excitation.piezo_rms_v, noise.piezo_v)
             };
-            let mut u = if driven.contains(&name.as_str()) {
-                band_limited_noise(n, FS_HZ, self.band, rms, &mut excitation_rng)
-            } else {
-                vec![0.0; n]
+            let mut u = match (driven.iter().position(|d| d == name), &multisine) {
+                (None, _) => vec![0.0; n],
+                (Some(_), None) => {
+                    band_limited_noise(n, FS_HZ, self.band, rms, &mut excitation_rng)
+                }
+                (Some(i), Some(ms)) => {
+                    let blocks = driven.len();
+                    let per_block = n / blocks / MULTISINE_PERIOD;
+                    (0..blocks)
+                        .flat_map(|b| ms.period(i, b, blocks, rms).repeat(per_block))
+                        .collect()
+                }
             };
             if !shaker {
                 u.iter_mut().for_each(|v| *v = converter.convert(*v));
@@ -202,22 +280,41 @@ impl Experiment {
         Ok(TimeRecord::new(FS_HZ, 0.0, names, commands)?)
     }
 
-    /// Run the experiment: the record, and the H1 FRF from the driven inputs to the LDV on the
-    /// Welch lines of the band (the DC line, never excited, left out).
+    /// Run the experiment: the record, and the FRF from the driven inputs to the LDV on the
+    /// lines of the band (the DC line, never excited, left out): Welch H1, or the periodic
+    /// estimate of the multisine blocks.
     pub fn run(&self, config: &RigConfig) -> Result<Measurement, MeasureError> {
         let truth = TruthModel::new(config)?;
         let record = self.record(&truth, config)?;
-        let welch = paper_welch();
-        let df = FS_HZ / welch.nperseg as f64;
-        let estimate = estimate_frf(
-            &record,
-            &self.driven(&truth),
-            &[LDV],
-            &welch,
-            Estimator::H1,
-            Some(self.band.f0.max(df)),
-            Some(self.band.f1),
-        )?;
+        let driven = self.driven(&truth);
+        let df = FS_HZ / MULTISINE_PERIOD as f64;
+        let (fmin, fmax) = (Some(self.band.f0.max(df)), Some(self.band.f1));
+        let estimate = match self.signal {
+            Signal::Random { .. } => Estimate::Welch(estimate_frf(
+                &record,
+                &driven,
+                &[LDV],
+                &paper_welch(),
+                Estimator::H1,
+                fmin,
+                fmax,
+            )?),
+            Signal::Multisine { .. } => {
+                let layout = PeriodicConfig {
+                    period: MULTISINE_PERIOD,
+                    blocks: driven.len(),
+                    transient_periods: TRANSIENT_PERIODS,
+                };
+                Estimate::Periodic(estimate_frf_periodic(
+                    &record,
+                    &driven,
+                    &[LDV],
+                    &layout,
+                    fmin,
+                    fmax,
+                )?)
+            }
+        };
         Ok(Measurement { record, estimate })
     }
 }
@@ -232,10 +329,22 @@ pub fn describe(config: &RigConfig, e: &Experiment) -> String {
         ExcitationPath::Plant => "plant",
         ExcitationPath::Disturbance => "disturbance",
     };
+    let signal = match e.signal {
+        Signal::Random { averages } => format!(
+            "random, {averages} averages, fs {FS_HZ} Hz, Hann, nperseg 16384, noverlap 10923, H1"
+        ),
+        Signal::Multisine { grid, periods } => format!(
+            "multisine ({} grid), period {MULTISINE_PERIOD} samples, one block per driven input of \
+             {TRANSIENT_PERIODS} + {periods} periods, fs {FS_HZ} Hz, periodic estimate",
+            match grid {
+                Grid::Full => "full",
+                Grid::Odd => "odd",
+            }
+        ),
+    };
     format!(
-        "avc rig measure: {structure} rig, path {path}, band {}:{} Hz, {} averages, seed {}, \
-         fs {FS_HZ} Hz, Hann, nperseg 16384, noverlap 10923, H1",
-        e.band.f0, e.band.f1, e.averages, e.seed
+        "avc rig measure: {structure} rig, path {path}, band {}:{} Hz, {signal}, seed {}",
+        e.band.f0, e.band.f1, e.seed
     )
 }
 
@@ -246,7 +355,7 @@ mod tests {
 
     /// `20 log10 |H / G|` of every line and pair, `[pair][line]` with pairs in input order.
     fn error_db(m: &Measurement, truth: &TruthModel) -> Vec<Vec<f64>> {
-        let frf = &m.estimate.frf;
+        let frf = m.estimate.frf();
         let inputs: Vec<&str> = frf.inputs().iter().map(String::as_str).collect();
         let g = truth
             .sys
@@ -283,11 +392,14 @@ mod tests {
         let config = RigConfig::default();
         let truth = TruthModel::new(&config).unwrap();
         let m = DISTURBANCE.run(&config).unwrap();
-        let frf = &m.estimate.frf;
+        let frf = m.estimate.frf();
         assert_eq!(frf.nfreqs(), 6400);
-        assert_eq!(m.estimate.averages, 60);
+        let Estimate::Welch(welch) = &m.estimate else {
+            panic!("random excitation gives a Welch estimate")
+        };
+        assert_eq!(welch.averages, 60);
         let err = &error_db(&m, &truth)[0];
-        let coh = &m.estimate.multiple_coherence[0];
+        let coh = &welch.multiple_coherence[0];
         let coherent: Vec<usize> = (0..coh.len()).filter(|&k| coh[k] > 0.99).collect();
         assert!(
             coherent.len() > frf.nfreqs() / 2,
@@ -314,11 +426,14 @@ mod tests {
         let config = RigConfig::default();
         let truth = TruthModel::new(&config).unwrap();
         let m = PLANT.run(&config).unwrap();
-        let frf = &m.estimate.frf;
+        let frf = m.estimate.frf();
         assert_eq!(frf.inputs(), ["piezo1", "piezo2", "shaker"]);
         assert_eq!(frf.nfreqs(), 2000);
         let err = error_db(&m, &truth);
-        let mult = &m.estimate.multiple_coherence[0];
+        let Estimate::Welch(welch) = &m.estimate else {
+            panic!("random excitation gives a Welch estimate")
+        };
+        let mult = &welch.multiple_coherence[0];
         let ordinary = frf.coherence().unwrap();
         for (j, e) in err.iter().enumerate() {
             let lines: Vec<usize> = (0..frf.nfreqs())
@@ -330,6 +445,71 @@ mod tests {
         }
     }
 
+    /// Multisines through the whole chain, piezo1 + piezo2 + shaker -> LDV over 0-800 Hz (three
+    /// blocks of 1 + 4 periods): no leakage, so at the first three resonances every pair is within
+    /// 0.1 dB of the exact FRF (0.03 dB seen; H1's 1.8 dB at mode 1 above), and the standard
+    /// deviation is honest: the mean of `|H - G|^2 / std^2` over the lines follows F(2, 18) with
+    /// mean 1.125 when the std is right (0.86-1.24 seen per pair).
+    #[test]
+    fn multisine_frf_is_leakage_free_and_its_std_honest() {
+        let config = RigConfig::default();
+        let truth = TruthModel::new(&config).unwrap();
+        let e = Experiment {
+            path: ExcitationPath::Plant,
+            band: Band { f0: 0.0, f1: 800.0 },
+            signal: Signal::Multisine {
+                grid: Grid::Full,
+                periods: 4,
+            },
+            seed: 1,
+        };
+        let m = e.run(&config).unwrap();
+        assert_eq!(m.record.len(), 3 * 5 * MULTISINE_PERIOD);
+        let frf = m.estimate.frf();
+        assert_eq!(frf.nfreqs(), 6400);
+        let err = error_db(&m, &truth);
+        let g = truth
+            .sys
+            .select(&["piezo1", "piezo2", "shaker"], &[LDV])
+            .unwrap()
+            .freqresp(frf.freqs_hz())
+            .unwrap();
+        let std = frf.std().unwrap();
+        let tau = config.delay.input_s + config.delay.output_s + config.delay.computation_s;
+        let delayed = |k: usize, j: usize| {
+            g[k][(0, j)]
+                * num_complex::Complex64::from_polar(
+                    1.0,
+                    -std::f64::consts::TAU * frf.freqs_hz()[k] * tau,
+                )
+        };
+        for (j, e) in err.iter().enumerate() {
+            for f in &truth.natural_frequencies_hz()[..3] {
+                let k = line(frf, *f);
+                assert!(e[k].abs() < 0.1, "input {j}, {f} Hz: {} dB", e[k]);
+            }
+            let z: f64 = (0..frf.nfreqs())
+                .map(|k| (frf.h()[k][(0, j)] - delayed(k, j)).norm_sqr() / std[k][(0, j)].powi(2))
+                .sum::<f64>()
+                / frf.nfreqs() as f64;
+            assert!(
+                (0.7..1.6).contains(&z),
+                "input {j}: mean normalised error {z}"
+            );
+        }
+        let short = Experiment {
+            signal: Signal::Multisine {
+                grid: Grid::Odd,
+                periods: 1,
+            },
+            ..e
+        };
+        assert!(matches!(
+            short.run(&config),
+            Err(MeasureError::TooFewPeriods(1))
+        ));
+    }
+
     fn quick(seed: u64) -> Experiment {
         Experiment {
             path: ExcitationPath::Disturbance,
@@ -337,7 +517,7 @@ mod tests {
                 f0: 20.0,
                 f1: 300.0,
             },
-            averages: 2,
+            signal: Signal::Random { averages: 2 },
             seed,
         }
     }
@@ -378,7 +558,7 @@ mod tests {
             ..quick(1)
         };
         let m = e.run(&config).unwrap();
-        let frf = &m.estimate.frf;
+        let frf = m.estimate.frf();
         let g = truth.sys.select(&[SHAKER], &[LDV]).unwrap();
         for f in [250.0, 500.0, 750.0] {
             let k = line(frf, f);
@@ -408,7 +588,7 @@ mod tests {
     fn bad_experiments_are_named_errors() {
         let config = RigConfig::default();
         let e = Experiment {
-            averages: 0,
+            signal: Signal::Random { averages: 0 },
             ..quick(1)
         };
         assert!(matches!(e.run(&config), Err(MeasureError::ZeroAverages)));

@@ -1,7 +1,7 @@
-//! The closed loop predicted from the rig's measured FRFs (`datasets/rig/plant_frf.csv`,
-//! 0.125-250 Hz, and `disturbance_frf.csv`) against the simulated random test and the exact
-//! truth loop, for the rig design of `tests/experiments.rs` (the 6-state identified plant,
-//! `datasets/rig/design.toml`).
+//! The closed loop predicted from the rig's measured FRFs (multisine plant 0.125-250 Hz and
+//! disturbance 0.125-800 Hz, like the dataset's random ones, `datasets/rig/plant_frf.csv` and
+//! `disturbance_frf.csv`) against the simulated random test and the exact truth loop, for the rig
+//! design of `tests/experiments.rs` (the 6-state identified plant, `datasets/rig/design.toml`).
 
 use avc_analysis::evaluate::{evaluate_runs, AnalyzeSettings};
 use avc_analysis::experiments::{
@@ -12,6 +12,8 @@ use avc_analysis::predict::{
     PredictSettings,
 };
 use avc_analysis::rig::config::RigConfig;
+use avc_analysis::rig::excitation::{Band, Grid};
+use avc_analysis::rig::measure::{ExcitationPath, Experiment, Signal};
 use avc_control::design::{DesignConfig, RepetitiveDesign};
 use avc_control::linear::LinearController;
 use avc_ident::frf::{read_frf, Frf};
@@ -31,11 +33,34 @@ fn design_with(edit: impl Fn(&mut DesignConfig)) -> RepetitiveDesign {
     RepetitiveDesign::new(&plant, &dist, &config).unwrap()
 }
 
+/// The dataset's FRFs: random excitation, Welch H1.
 fn frfs() -> (Frf, Frf) {
     let data = root().join("../datasets/rig");
     (
         read_frf(&data.join("plant_frf.csv")).unwrap(),
         read_frf(&data.join("disturbance_frf.csv")).unwrap(),
+    )
+}
+
+/// The dataset's experiments (bands, seeds) with multisines of 4 periods instead of random
+/// excitation: leakage-free FRFs with a standard deviation.
+fn multisine_frfs() -> (Frf, Frf) {
+    let config = RigConfig::default();
+    let measure = |path, f1, seed| {
+        let e = Experiment {
+            path,
+            band: Band { f0: 0.0, f1 },
+            signal: Signal::Multisine {
+                grid: Grid::Full,
+                periods: 4,
+            },
+            seed,
+        };
+        e.run(&config).unwrap().estimate.frf().clone()
+    };
+    (
+        measure(ExcitationPath::Plant, 250.0, 1),
+        measure(ExcitationPath::Disturbance, 800.0, 2),
     )
 }
 
@@ -61,19 +86,16 @@ fn settings(ctx: &ExperimentContext, measured: &MeasuredLoop) -> PredictSettings
 ///
 /// - The exact truth loop agrees with the simulation within 1.5 dB at modes 1-3 (0.1 dB seen):
 ///   the realisation of `K`, its timing and the simulator's wiring are the same loop.
-/// - The prediction from the measured FRFs agrees within 1.5 dB at mode 3 only (0.0 dB seen),
-///   and finds the worst amplification (+8.0 dB at 32.6 Hz; truth +8.0 dB at 32.9 Hz).
-///   Mode 1: +29.7 dB against +31.8 simulated: the measured open-loop peak is about 1.8 dB low
-///   from Hann leakage at 0.125 Hz lines (the simulated test is analysed at 0.061 Hz). Mode 2:
-///   +0.7 dB against +4.5: at 77 Hz the two patches' paths cancel in `L = G_1 K_1 + G_2 K_2`,
-///   and the 5-10 % random error of each measured FRF (per-pair coherence about 0.5 with three
-///   inputs driven at once, 60 averages) moves `|L|` by half (0.71 -> 0.30 on the earlier
-///   data). Bounded here at 3.5 and 5 dB: the data, not the method (the exact-FRF test below
-///   agrees to 0.4 dB), limits these two modes.
+/// - The prediction from multisine FRFs agrees within 1.5 dB at modes 1-3 (issue 14's bound).
+///   From the dataset's random-excitation H1 it did not: mode 1 +29.7 dB against +31.8 (the
+///   measured peak 1.8 dB low from Hann leakage at 0.125 Hz lines), mode 2 +0.7 against +4.5 (at
+///   77 Hz the two patches' paths cancel in `L = G_1 K_1 + G_2 K_2`, and the 5-10 % random error
+///   of H1 with three inputs driven at once moves `|L|` by half). The FRFs, not the method,
+///   limited the prediction.
 #[test]
 fn predicted_attenuation_against_the_simulated_random_test() {
     let design = design_with(|_| {});
-    let (plant, dist) = frfs();
+    let (plant, dist) = multisine_frfs();
     let measured = MeasuredLoop::for_design(&plant, Some(&dist), &design).unwrap();
     let ctx = ExperimentContext::new(&RigConfig::default(), &design, &BaselineSettings::default())
         .unwrap();
@@ -94,7 +116,7 @@ fn predicted_attenuation_against_the_simulated_random_test() {
     .unwrap();
     let results = evaluate_runs(&set, &AnalyzeSettings::default()).unwrap();
     let simulated = results.runs[1].versus_open.as_ref().unwrap();
-    for (k, (f, bound)) in s.modes_hz.iter().zip([3.5, 5.0, 1.5]).enumerate() {
+    for (k, f) in s.modes_hz.iter().enumerate() {
         let pred = predicted.pairs[0].modes[k].attenuation_db;
         let exact = truth.pairs[0].modes[k].attenuation_db;
         let sim = simulated
@@ -113,11 +135,7 @@ fn predicted_attenuation_against_the_simulated_random_test() {
             "mode {}: {exact} vs {sim}",
             k + 1
         );
-        assert!(
-            (pred - sim).abs() < bound,
-            "mode {}: {pred} vs {sim}",
-            k + 1
-        );
+        assert!((pred - sim).abs() < 1.5, "mode {}: {pred} vs {sim}", k + 1);
     }
     eprintln!(
         "margin {:.4} at {:.2} Hz; worst {:+.2} dB at {:.2} Hz (truth {:+.2} dB at {:.2} Hz)",

@@ -1,6 +1,6 @@
 //! The Welch estimator against scipy 1.17 on the vectors in `tests/data/` (see its README).
 
-use avc_ident::record::TimeRecord;
+use avc_ident::record::{RecordError, TimeRecord};
 use avc_ident::spectral::{
     estimate_frf, CrossSpectra, Detrend, Estimator, Overlap, SpectralError, Welch, WelchConfig,
 };
@@ -283,7 +283,7 @@ fn square_h2_inverts_a_known_system_and_siso_h2_agrees() {
     ));
     assert!(matches!(
         estimate_frf(&rec, &["a"], &["a"], &cfg, Estimator::H1, None, None),
-        Err(SpectralError::DuplicatedChannel(_))
+        Err(SpectralError::Record(RecordError::DuplicatedChannel(_)))
     ));
     assert!(matches!(
         estimate_frf(&rec, &["nope"], &["p"], &cfg, Estimator::H1, None, None),
