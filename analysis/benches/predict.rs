@@ -6,7 +6,9 @@
 //! Target: well under 10 ms. The second benchmark is one whole candidate of the search (design
 //! and prediction): `avc tune` evaluates some 500-800 of them.
 
-use avc_analysis::predict::{predict, predict_design, MeasuredLoop, Outside, PredictSettings};
+use avc_analysis::predict::{
+    predict, predict_design, MeasuredLoop, Outside, PredictSettings, Sampling,
+};
 use avc_analysis::rig::config::RigConfig;
 use avc_analysis::rig::truth::TruthModel;
 use avc_control::design::{DesignConfig, RepetitiveDesign};
@@ -39,7 +41,7 @@ fn bench(c: &mut Criterion) {
         None,
     )
     .unwrap();
-    let measured = MeasuredLoop::for_design(&frf, None, &design).unwrap();
+    let measured = MeasuredLoop::for_design(&frf, None, &design, Sampling::Analyser).unwrap();
     let s = PredictSettings {
         modes_hz: vec![16.07, 77.14, 209.6, 416.5, 688.2],
         band_hz: (5.0, 800.0),

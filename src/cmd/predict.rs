@@ -7,7 +7,7 @@ use avc_analysis::experiments::{BaselineSettings, ExperimentContext};
 use avc_analysis::predict::figure::prediction_figure;
 use avc_analysis::predict::{
     model_modes_hz, predict, truth_loop, MeasuredLoop, Outside, PairMetrics, PredictSettings,
-    Prediction, TruthLoop,
+    Prediction, Sampling, TruthLoop,
 };
 use avc_analysis::rig::config::RigConfig;
 use avc_control::design_file::read_design;
@@ -43,6 +43,11 @@ pub struct Args {
     disturbance_frf: Option<PathBuf>,
     #[command(flatten)]
     format: FormatArg,
+    /// How the FRFs were measured: analyser (continuous: the loop adds the DAC's hold) or
+    /// control-rate (by the controller's DAQ at the design's period, ZOH drive: hold and aliasing
+    /// already in them).
+    #[arg(long, default_value = "analyser")]
+    sampling: Sampling,
     /// Also close the loop on the rig's truth model: the embedded default rig, or the given
     /// rig configuration TOML.
     #[arg(long, num_args = 0..=1, value_name = "RIG.toml")]
@@ -118,15 +123,16 @@ pub fn run(a: Args) -> CmdResult {
     ] {
         ensure_not_input(&out, &inputs)?;
     }
-    let measured = MeasuredLoop::for_design(&plant, dist.as_ref(), &design).map_err(|e| {
-        let file = match e {
-            avc_analysis::predict::PredictError::GridMismatch { .. } => {
-                a.disturbance_frf.as_deref().unwrap_or(a.frf.as_path())
-            }
-            _ => a.frf.as_path(),
-        };
-        format!("{}: {e}", file.display())
-    })?;
+    let measured =
+        MeasuredLoop::for_design(&plant, dist.as_ref(), &design, a.sampling).map_err(|e| {
+            let file = match e {
+                avc_analysis::predict::PredictError::GridMismatch { .. } => {
+                    a.disturbance_frf.as_deref().unwrap_or(a.frf.as_path())
+                }
+                _ => a.frf.as_path(),
+            };
+            format!("{}: {e}", file.display())
+        })?;
     let lines = measured.freqs_hz();
     let (first, last) = (lines[0], lines[lines.len() - 1]);
     let modes_hz = match &a.modes {

@@ -5,7 +5,7 @@ use super::CmdResult;
 use avc_analysis::rig::config::RigConfig;
 use avc_analysis::rig::dataset::dataset_files;
 use avc_analysis::rig::excitation::{Band, Grid};
-use avc_analysis::rig::measure::{describe, Estimate, ExcitationPath, Experiment, Signal};
+use avc_analysis::rig::measure::{describe, Estimate, ExcitationPath, Experiment, Rate, Signal};
 use avc_analysis::rig::truth::TruthModel;
 use avc_ident::frf::write_frf;
 use avc_ident::fsio::{ensure_not_input, write_atomic};
@@ -74,6 +74,11 @@ struct MeasureArgs {
     /// Multisine: full (every line of the band) or odd (odd lines only) grid.
     #[arg(long, default_value = "full")]
     grid: Grid,
+    /// Measure with the controller's own DAQ at this period (s) instead of the 2048 Hz analyser:
+    /// commands held (ZOH) and delayed like the controller's, the FRF of the sampled plant up to
+    /// 1 / (2 period), with what aliases (give `--sampling control-rate` to tune and predict).
+    #[arg(long, value_name = "SECONDS")]
+    control_period: Option<f64>,
     /// Seed of the excitation and noise generators.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -182,6 +187,10 @@ fn measure(a: MeasureArgs) -> CmdResult {
         path: a.path,
         band: Band::parse(&a.band)?,
         signal,
+        rate: match a.control_period {
+            Some(ts) => Rate::Control { ts },
+            None => Rate::Analyser,
+        },
         seed: a.seed,
     };
     let ins = inputs(&a.config);

@@ -4,7 +4,7 @@
 use super::input::FormatArg;
 use super::CmdResult;
 use avc_analysis::predict::figure::prediction_figure;
-use avc_analysis::predict::{predict_design, MeasuredLoop, PredictSettings};
+use avc_analysis::predict::{predict_design, MeasuredLoop, PredictSettings, Sampling};
 use avc_analysis::tune::{tune, Evaluation, Knobs, TuneResult, TuneSettings};
 use avc_control::design::DesignConfig;
 use avc_ident::fsio::{ensure_not_input, write_atomic};
@@ -56,6 +56,12 @@ pub struct Args {
     /// Judged band (amplification bound, RMS ratio), `lo:hi` Hz.
     #[arg(long, default_value = "5:800")]
     judged: String,
+    /// How the FRFs were measured: analyser (continuous FRFs; continuous design models, the loop
+    /// adds the DAC's hold) or control-rate (by the controller's DAQ at the design's period with
+    /// a ZOH drive, `avc rig measure --control-period`: discrete design models that contain what
+    /// aliases).
+    #[arg(long, default_value = "analyser")]
+    sampling: Sampling,
     /// Output design JSON.
     #[arg(short, long)]
     out: PathBuf,
@@ -107,6 +113,7 @@ pub fn run(a: Args) -> CmdResult {
         judged_hz: parse_band(&a.judged)?,
         amplification_db: a.max_amplification_db,
         margin: a.margin,
+        sampling: a.sampling,
     };
     let read = |p: &Path| read_frf(p, a.format.format).map_err(|e| format!("{}: {e}", p.display()));
     let plant = read(&a.plant_frf)?;
@@ -247,7 +254,7 @@ fn write_report(
     write_atomic(&dir.join("tune.json"), json.as_bytes())?;
     for (im, t) in &r.per_internal_model {
         let Some(t) = t else { continue };
-        let measured = MeasuredLoop::for_design(plant, Some(dist), &t.design)?;
+        let measured = MeasuredLoop::for_design(plant, Some(dist), &t.design, settings.sampling)?;
         let ps = PredictSettings {
             modes_hz: r.models.target_modes_hz.clone(),
             band_hz: settings.judged_hz,

@@ -19,6 +19,7 @@ use super::scenario::{
     SATURATION_OVERLOAD,
 };
 use crate::rig::config::RigConfig;
+use crate::rig::sampled::{sampled_truth, SampledTruth};
 use crate::rig::truth::{TruthModel, LDV, SHAKER};
 use crate::signals::SampleGrid;
 use crate::sim::{ClosedLoop, OpenLoop, Setup};
@@ -26,7 +27,6 @@ use avc_control::controller::{Controller, Telemetry};
 use avc_control::design::RepetitiveDesign;
 use avc_control::lqg::{Lqg, LqgSettings};
 use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions, SaturationHandling};
-use avc_ident::discretize::c2d_zoh_delayed;
 use avc_ident::lti::StateSpace;
 use faer::Mat;
 
@@ -165,17 +165,6 @@ impl Controller for Scaled {
     }
 }
 
-/// A delay of `delay_s` as whole samples of `ts` and the remaining fraction (s, in `[0, ts)`).
-fn split_delay(delay_s: f64, ts: f64) -> (usize, f64) {
-    let whole = (delay_s / ts + 1e-9).floor();
-    let fraction = (delay_s - whole * ts).max(0.0);
-    if fraction < 1e-12 * ts {
-        (whole as usize, 0.0)
-    } else {
-        (whole as usize, fraction.min(ts * (1.0 - 1e-12)))
-    }
-}
-
 impl Bench {
     /// Build the bench: truth model of `rig` at the design's period (ZOH), the simulator
     /// wiring (the design's actuators and outputs, the shaker as disturbance, the rig's LDV and
@@ -199,7 +188,6 @@ impl Bench {
             }
         }
         let patch_volts = actuator_volts(&truth.sys, gain)?;
-        let (input_delay, fraction) = split_delay(rig.delay.input_s + rig.delay.computation_s, ts);
         let delayed: Vec<usize> = design
             .plant
             .sys
@@ -207,7 +195,11 @@ impl Bench {
             .iter()
             .filter_map(|a| patch_volts.inputs().iter().position(|n| n == a))
             .collect();
-        let plant = c2d_zoh_delayed(&patch_volts, ts, fraction, &delayed)?;
+        let SampledTruth {
+            plant,
+            input_delay,
+            output_delay,
+        } = sampled_truth(rig, &patch_volts, ts, &delayed)?;
         let noise = &rig.noise;
         let on = if noise.enabled { 1.0 } else { 0.0 };
         let setup = Setup {
@@ -218,7 +210,7 @@ impl Bench {
             sensor_noise_rms: on * noise.ldv_m_s,
             input_noise_rms: on * noise.piezo_v * gain,
             seed: NOISE_SEED,
-            output_delay: (rig.delay.output_s / ts).round() as usize,
+            output_delay,
             input_delay,
             output_range: rig
                 .sensors

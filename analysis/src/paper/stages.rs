@@ -132,6 +132,16 @@ pub struct IdentifiedModel {
 
 /// Identify a model of `spec.order` states from `frf` in `spec`'s band (see the module docs).
 pub fn identify(frf: &Frf, spec: IdentSpec) -> Result<IdentifiedModel, StageError> {
+    identify_as(frf, spec, Target::Continuous { alpha: None })
+}
+
+/// [`identify`] with the model's domain chosen: `Target::Discrete { ts }` for an FRF sampled at
+/// the control period (MAL96 Algorithm 2 on the measured lines).
+pub fn identify_as(
+    frf: &Frf,
+    spec: IdentSpec,
+    target: Target,
+) -> Result<IdentifiedModel, StageError> {
     let which = spec.which;
     let frf = frf
         .band(spec.fmin_hz, spec.fmax_hz)
@@ -142,9 +152,8 @@ pub fn identify(frf: &Frf, spec: IdentSpec) -> Result<IdentifiedModel, StageErro
         feedthrough: Feedthrough::Zero,
         stability: Stability::Reflect,
     };
-    let found =
-        avc_ident::identify::identify(&frf, Target::Continuous { alpha: None }, &options, None)
-            .map_err(|source| StageError::Identify { which, source })?;
+    let found = avc_ident::identify::identify(&frf, target, &options, None)
+        .map_err(|source| StageError::Identify { which, source })?;
     Ok(IdentifiedModel {
         spec,
         frf,

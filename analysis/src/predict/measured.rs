@@ -29,6 +29,33 @@ impl LoopChannels {
     }
 }
 
+/// How the FRFs of a loop were measured: whether the loop must add the DAC's hold.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Sampling {
+    /// By an analyser with its own generator: the continuous `G(j w)`; the loop multiplies the
+    /// actuator FRF by the hold `Z(f)` ([`zero_order_hold`], alias terms neglected: what lies
+    /// above the analyser's band is not seen).
+    #[default]
+    Analyser,
+    /// By the controller's own DAQ at the control period with a ZOH drive (`avc rig measure
+    /// --control-period`): the FRF of the sampled plant, hold, delays and aliasing in it already.
+    ControlRate,
+}
+
+impl std::str::FromStr for Sampling {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "analyser" => Ok(Self::Analyser),
+            "control-rate" => Ok(Self::ControlRate),
+            _ => Err(format!(
+                "unknown FRF sampling `{s}` (expected analyser or control-rate)"
+            )),
+        }
+    }
+}
+
 /// Relative tolerance of two FRF grids' frequencies (of the larger of the frequency and 1 Hz).
 const GRID_TOL: f64 = 1e-9;
 
@@ -97,7 +124,8 @@ fn pairs(
 }
 
 impl MeasuredLoop {
-    /// Match the channels to the FRFs and prepare the lines for sample time `ts`.
+    /// Match the channels to the FRFs and prepare the lines for sample time `ts`, with the hold
+    /// added for `Sampling::Analyser` FRFs.
     ///
     /// `plant` must hold every `output/actuator` pair; `disturbance` (or `plant` when `None`)
     /// every `output/disturbance` pair. The lines are those of `plant` below the Nyquist
@@ -107,6 +135,7 @@ impl MeasuredLoop {
         disturbance: Option<&Frf>,
         channels: &LoopChannels,
         ts: f64,
+        sampling: Sampling,
     ) -> Result<Self, PredictError> {
         if !(ts.is_finite() && ts > 0.0) {
             return Err(PredictError::BadSetting {
@@ -156,7 +185,10 @@ impl MeasuredLoop {
                     index: k,
                 });
             }
-            let z = zero_order_hold(f, ts);
+            let z = match sampling {
+                Sampling::Analyser => zero_order_hold(f, ts),
+                Sampling::ControlRate => Complex64::ONE,
+            };
             for &row in &ru {
                 for &col in &cu {
                     gz.push(h[(row, col)] * z);
@@ -201,12 +233,14 @@ impl MeasuredLoop {
         plant: &Frf,
         disturbance: Option<&Frf>,
         design: &RepetitiveDesign,
+        sampling: Sampling,
     ) -> Result<Self, PredictError> {
         Self::new(
             plant,
             disturbance,
             &LoopChannels::of_design(design),
             design.config.ts,
+            sampling,
         )
     }
 

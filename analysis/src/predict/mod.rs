@@ -51,7 +51,7 @@ mod metrics;
 pub mod nyquist;
 pub mod truth;
 
-pub use measured::{zero_order_hold, LoopChannels, MeasuredLoop};
+pub use measured::{zero_order_hold, LoopChannels, MeasuredLoop, Sampling};
 pub use metrics::{PairMetrics, PredictedBand, Worst};
 pub use nyquist::Nyquist;
 pub use truth::{truth_closed_loop, truth_loop, TruthLoop};

@@ -14,7 +14,9 @@
 
 use super::config::RigConfig;
 use super::excitation::Band;
-use super::measure::{describe, ExcitationPath, Experiment, MeasureError, Measurement, Signal};
+use super::measure::{
+    describe, ExcitationPath, Experiment, MeasureError, Measurement, Rate, Signal,
+};
 use super::truth::TruthModel;
 use avc_ident::frf::frf_to_csv;
 use avc_ident::model_io::model_to_json;
@@ -25,6 +27,7 @@ pub const PLANT: Experiment = Experiment {
     path: ExcitationPath::Plant,
     band: Band { f0: 0.0, f1: 250.0 },
     signal: Signal::Random { averages: 60 },
+    rate: Rate::Analyser,
     seed: 1,
 };
 
@@ -33,6 +36,7 @@ pub const DISTURBANCE: Experiment = Experiment {
     path: ExcitationPath::Disturbance,
     band: Band { f0: 0.0, f1: 800.0 },
     signal: Signal::Random { averages: 60 },
+    rate: Rate::Analyser,
     seed: 2,
 };
 

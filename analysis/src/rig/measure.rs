@@ -39,6 +39,7 @@ use super::config::{RigConfig, Structure};
 use super::excitation::{band_limited_noise, Band, BandError, Grid, Multisine};
 use super::hardware::{add_noise, Converter, Sensor};
 use super::response::periodic_response;
+use super::sampled::sampled_truth;
 use super::truth::{TruthError, TruthModel, LDV, SHAKER};
 use avc_ident::frf::Frf;
 use avc_ident::lti::LtiError;
@@ -54,12 +55,22 @@ use rand_chacha::ChaCha8Rng;
 /// The paper's analyser rate: 2.56 x 800 Hz (B&K LAN-XI), Ts = 488.28125 us.
 pub const FS_HZ: f64 = 2048.0;
 
-/// The paper's Welch settings: Hann (periodic), 16384-sample segments (6400 lines, df = 0.125 Hz),
-/// 66.67 % overlap = 10923 samples, segment mean removed.
-pub fn paper_welch() -> WelchConfig {
+/// The line spacing of every rig measurement, Hz (the paper's 6400 lines over 800 Hz).
+pub const LINE_SPACING_HZ: f64 = 0.125;
+
+/// Samples of one Welch segment or multisine period at `fs_hz`: `round(fs / 0.125 Hz)` (16384 at
+/// the analyser's 2048 Hz, 16000 at a 2 kHz control rate).
+pub fn line_period(fs_hz: f64) -> usize {
+    (fs_hz / LINE_SPACING_HZ).round() as usize
+}
+
+/// The paper's Welch settings at `fs_hz`: Hann (periodic), [`line_period`] samples per segment
+/// (df = 0.125 Hz), 66.67 % overlap (10923 samples at 2048 Hz), segment mean removed.
+pub fn paper_welch(fs_hz: f64) -> WelchConfig {
+    let nperseg = line_period(fs_hz);
     WelchConfig {
-        nperseg: 16384,
-        overlap: Overlap::Samples(10923),
+        nperseg,
+        overlap: Overlap::Samples((2.0 * nperseg as f64 / 3.0).round() as usize),
         window: Window::Hann,
         detrend: Detrend::Constant,
     }
@@ -87,9 +98,6 @@ impl std::str::FromStr for ExcitationPath {
     }
 }
 
-/// Samples per multisine period: the Welch plan's segment, 0.125 Hz lines at 2048 Hz (8 s).
-pub const MULTISINE_PERIOD: usize = 16384;
-
 /// Multisine periods dropped at the start of every block: 8 s, over 5.9 time constants of the
 /// first mode (16 Hz, zeta 0.73 %: 1.36 s), so the transient left is below -50 dB.
 pub const TRANSIENT_PERIODS: usize = 1;
@@ -104,12 +112,36 @@ pub enum Signal {
     Multisine { grid: Grid, periods: usize },
 }
 
-/// One measurement: what to drive, in which band, with which signal, which seed.
+/// Who drives and samples an experiment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rate {
+    /// The analyser at [`FS_HZ`] with its own generator: the continuous FRF `G(j w)` (a loop
+    /// built on it must add the DAC's hold; what lies above 1024 Hz is not seen).
+    Analyser,
+    /// The controller's own DAQ at period `ts`: the commands held (ZOH) and delayed like the
+    /// controller's ([`super::sampled`]), the record at `1 / ts`: the FRF of the sampled plant,
+    /// hold, delays and aliasing included, up to the Nyquist frequency `1 / (2 ts)`.
+    Control { ts: f64 },
+}
+
+impl Rate {
+    /// The sample rate of the record, Hz.
+    pub fn fs_hz(self) -> f64 {
+        match self {
+            Rate::Analyser => FS_HZ,
+            Rate::Control { ts } => 1.0 / ts,
+        }
+    }
+}
+
+/// One measurement: what to drive, in which band, with which signal, sampled by whom, which
+/// seed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Experiment {
     pub path: ExcitationPath,
     pub band: Band,
     pub signal: Signal,
+    pub rate: Rate,
     pub seed: u64,
 }
 
@@ -122,6 +154,8 @@ pub enum MeasureError {
     ZeroAverages,
     #[error("a multisine needs at least 2 periods per block (for the noise estimate), found {0}")]
     TooFewPeriods(usize),
+    #[error("control period must be finite and > 0 s, found {0}")]
+    BadPeriod(f64),
     #[error(transparent)]
     Periodic(#[from] PeriodicError),
     #[error(transparent)]
@@ -162,14 +196,15 @@ impl Experiment {
     /// Samples of the record: `averages` segments of the paper's plan, or the multisine blocks
     /// (one per driven input) of `TRANSIENT_PERIODS + periods` periods.
     pub fn record_len(&self, driven: usize) -> usize {
+        let fs = self.rate.fs_hz();
         match self.signal {
             Signal::Random { averages } => {
-                let w = paper_welch();
+                let w = paper_welch(fs);
                 let step = w.nperseg - w.noverlap().expect("the paper's plan is valid");
                 w.nperseg + (averages.max(1) - 1) * step
             }
             Signal::Multisine { periods, .. } => {
-                driven * (TRANSIENT_PERIODS + periods) * MULTISINE_PERIOD
+                driven * (TRANSIENT_PERIODS + periods) * line_period(fs)
             }
         }
     }
@@ -190,7 +225,13 @@ impl Experiment {
         truth: &TruthModel,
         config: &RigConfig,
     ) -> Result<TimeRecord, MeasureError> {
-        self.band.check(FS_HZ)?;
+        if let Rate::Control { ts } = self.rate {
+            if !(ts.is_finite() && ts > 0.0) {
+                return Err(MeasureError::BadPeriod(ts));
+            }
+        }
+        let fs = self.rate.fs_hz();
+        self.band.check(fs)?;
         match self.signal {
             Signal::Random { averages: 0 } => return Err(MeasureError::ZeroAverages),
             Signal::Multisine { periods, .. } if periods < 2 => {
@@ -205,8 +246,8 @@ impl Experiment {
         noise_rng.set_stream(1);
         let multisine = match self.signal {
             Signal::Multisine { grid, .. } => Some(Multisine::new(
-                MULTISINE_PERIOD,
-                FS_HZ,
+                line_period(fs),
+                fs,
                 self.band,
                 grid,
                 driven.len(),
@@ -228,12 +269,10 @@ impl Experiment {
             };
             let mut u = match (driven.iter().position(|d| d == name), &multisine) {
                 (None, _) => vec![0.0; n],
-                (Some(_), None) => {
-                    band_limited_noise(n, FS_HZ, self.band, rms, &mut excitation_rng)
-                }
+                (Some(_), None) => band_limited_noise(n, fs, self.band, rms, &mut excitation_rng),
                 (Some(i), Some(ms)) => {
                     let blocks = driven.len();
-                    let per_block = n / blocks / MULTISINE_PERIOD;
+                    let per_block = n / blocks / line_period(fs);
                     (0..blocks)
                         .flat_map(|b| ms.period(i, b, blocks, rms).repeat(per_block))
                         .collect()
@@ -253,8 +292,25 @@ impl Experiment {
             commands.push(u);
             applied.push(a);
         }
-        let delay = config.delay.input_s + config.delay.output_s + config.delay.computation_s;
-        let mut outputs = periodic_response(&truth.sys, &applied, FS_HZ, delay)?;
+        let mut outputs = match self.rate {
+            Rate::Analyser => {
+                let delay =
+                    config.delay.input_s + config.delay.output_s + config.delay.computation_s;
+                periodic_response(&truth.sys, &applied, fs, delay)?
+            }
+            Rate::Control { ts } => {
+                let actuators: Vec<usize> = (0..truth.sys.ninputs())
+                    .filter(|&j| truth.sys.inputs()[j] != SHAKER)
+                    .collect();
+                let sampled = sampled_truth(config, &truth.sys, ts, &actuators)?;
+                // A periodic record: the whole-sample input delay is a rotation.
+                for &j in &actuators {
+                    applied[j].rotate_right(sampled.input_delay % n.max(1));
+                }
+                let delay = sampled.output_delay as f64 * ts;
+                periodic_response(&sampled.plant, &applied, fs, delay)?
+            }
+        };
         let s = &config.sensors;
         let sensor = |noise_rms: f64, volts_per_unit: f64| Sensor {
             noise_rms: if noise.enabled { noise_rms } else { 0.0 },
@@ -277,7 +333,7 @@ impl Experiment {
             .cloned()
             .collect();
         commands.extend(outputs);
-        Ok(TimeRecord::new(FS_HZ, 0.0, names, commands)?)
+        Ok(TimeRecord::new(fs, 0.0, names, commands)?)
     }
 
     /// Run the experiment: the record, and the FRF from the driven inputs to the LDV on the
@@ -287,21 +343,26 @@ impl Experiment {
         let truth = TruthModel::new(config)?;
         let record = self.record(&truth, config)?;
         let driven = self.driven(&truth);
-        let df = FS_HZ / MULTISINE_PERIOD as f64;
-        let (fmin, fmax) = (Some(self.band.f0.max(df)), Some(self.band.f1));
+        let fs = self.rate.fs_hz();
+        let df = fs / line_period(fs) as f64;
+        // The Nyquist line is never excited.
+        let (fmin, fmax) = (
+            Some(self.band.f0.max(df)),
+            Some(self.band.f1.min(0.5 * fs - 0.5 * df)),
+        );
         let estimate = match self.signal {
             Signal::Random { .. } => Estimate::Welch(estimate_frf(
                 &record,
                 &driven,
                 &[LDV],
-                &paper_welch(),
+                &paper_welch(fs),
                 Estimator::H1,
                 fmin,
                 fmax,
             )?),
             Signal::Multisine { .. } => {
                 let layout = PeriodicConfig {
-                    period: MULTISINE_PERIOD,
+                    period: line_period(fs),
                     blocks: driven.len(),
                     transient_periods: TRANSIENT_PERIODS,
                 };
@@ -329,22 +390,35 @@ pub fn describe(config: &RigConfig, e: &Experiment) -> String {
         ExcitationPath::Plant => "plant",
         ExcitationPath::Disturbance => "disturbance",
     };
+    let fs = e.rate.fs_hz();
+    let n = line_period(fs);
     let signal = match e.signal {
-        Signal::Random { averages } => format!(
-            "random, {averages} averages, fs {FS_HZ} Hz, Hann, nperseg 16384, noverlap 10923, H1"
-        ),
+        Signal::Random { averages } => {
+            let noverlap = paper_welch(fs).noverlap().unwrap_or(0);
+            format!(
+                "{averages} averages, seed {}, fs {fs} Hz, Hann, nperseg {n}, noverlap {noverlap}, H1",
+                e.seed
+            )
+        }
         Signal::Multisine { grid, periods } => format!(
-            "multisine ({} grid), period {MULTISINE_PERIOD} samples, one block per driven input of \
-             {TRANSIENT_PERIODS} + {periods} periods, fs {FS_HZ} Hz, periodic estimate",
+            "multisine ({} grid), seed {}, fs {fs} Hz, period {n} samples, one block per driven \
+             input of {TRANSIENT_PERIODS} + {periods} periods, periodic estimate",
             match grid {
                 Grid::Full => "full",
                 Grid::Odd => "odd",
-            }
+            },
+            e.seed
+        ),
+    };
+    let rate = match e.rate {
+        Rate::Analyser => String::new(),
+        Rate::Control { ts } => format!(
+            ", sampled by the controller's DAQ at ts {ts} s (ZOH drive, delays and aliasing in the FRF)"
         ),
     };
     format!(
-        "avc rig measure: {structure} rig, path {path}, band {}:{} Hz, {signal}, seed {}",
-        e.band.f0, e.band.f1, e.seed
+        "avc rig measure: {structure} rig, path {path}, band {}:{} Hz, {signal}{rate}",
+        e.band.f0, e.band.f1
     )
 }
 
@@ -461,10 +535,11 @@ mod tests {
                 grid: Grid::Full,
                 periods: 4,
             },
+            rate: Rate::Analyser,
             seed: 1,
         };
         let m = e.run(&config).unwrap();
-        assert_eq!(m.record.len(), 3 * 5 * MULTISINE_PERIOD);
+        assert_eq!(m.record.len(), 3 * 5 * 16384);
         let frf = m.estimate.frf();
         assert_eq!(frf.nfreqs(), 6400);
         let err = error_db(&m, &truth);
@@ -518,6 +593,7 @@ mod tests {
                 f1: 300.0,
             },
             signal: Signal::Random { averages: 2 },
+            rate: Rate::Analyser,
             seed,
         }
     }
@@ -600,6 +676,11 @@ mod tests {
             ..quick(1)
         };
         assert!(matches!(e.run(&config), Err(MeasureError::Band(_))));
+        let e = Experiment {
+            rate: Rate::Control { ts: -1.0 },
+            ..quick(1)
+        };
+        assert!(matches!(e.run(&config), Err(MeasureError::BadPeriod(_))));
         assert!("plant".parse::<ExcitationPath>().is_ok());
         assert!("shaker".parse::<ExcitationPath>().is_err());
     }

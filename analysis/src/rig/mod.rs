@@ -7,10 +7,13 @@
 //! - [`ritz`]: the modes of the beam with patches and shaker attachment (Rayleigh–Ritz);
 //! - [`truth`]: the continuous truth model as a `StateSpace` (inputs patches + shaker, outputs
 //!   LDV, force, acceleration);
-//! - [`excitation`]: periodic band-limited random signals;
-//! - [`response`]: exact samples of a continuous system's steady-state response to them;
+//! - [`sampled`]: the truth as the controller's DAQ sees it at the control period (hold, delays,
+//!   aliasing);
+//! - [`excitation`]: periodic band-limited random signals and random-phase multisines;
+//! - [`response`]: exact samples of a system's steady-state response to them;
 //! - [`hardware`]: converters, sensors, noise;
-//! - [`measure`]: FRF experiments like the paper's (record + Welch H1);
+//! - [`measure`]: FRF experiments like the paper's (record + Welch H1) or with multisines, by an
+//!   analyser or at the control rate;
 //! - [`dataset`]: the embedded `datasets/rig/` files.
 //!
 //! # Calibration of the defaults
@@ -61,4 +64,5 @@ pub mod measure;
 pub mod patches;
 pub mod response;
 pub mod ritz;
+pub mod sampled;
 pub mod truth;

@@ -1,4 +1,5 @@
-//! Exact steady-state response of a continuous system to periodic band-limited inputs.
+//! Exact steady-state response of a continuous system to periodic band-limited inputs (and of a
+//! discrete one to periodic sequences at its rate).
 //!
 //! An `n`-sample periodic sequence `u[k]` at rate `fs` is the sample sequence of exactly one
 //! continuous periodic signal without content above `fs/2`: `u(t) = sum_m U_m e^{j w_m t}` with the
@@ -18,18 +19,24 @@ use std::f64::consts::PI;
 /// Samples of the steady-state outputs (one `Vec` per output of `sys`) for the input sample
 /// sequences `inputs` (one per input of `sys`, all of length `n`, periodic), delayed by `delay_s`.
 ///
-/// Fails if `sys` is not continuous or if `inputs` does not match it.
+/// A discrete `sys` whose sample time is `1 / fs` gives the periodic steady state of the
+/// difference equation the same way (`G(e^{j w / fs})` per bin: the samples a controller's own
+/// DAQ sees, hold and aliasing included in `sys`); a delay of whole samples is then exact.
+///
+/// Fails if `sys` is discrete at another rate, or if `inputs` does not match it.
 pub fn periodic_response(
     sys: &StateSpace,
     inputs: &[Vec<f64>],
     fs: f64,
     delay_s: f64,
 ) -> Result<Vec<Vec<f64>>, LtiError> {
-    if sys.domain() != Domain::Continuous {
-        return Err(LtiError::WrongDomain {
-            operation: "periodic_response",
-            needed: "continuous",
-        });
+    if let Domain::Discrete { ts } = sys.domain() {
+        if (ts * fs - 1.0).abs() > 1e-9 {
+            return Err(LtiError::WrongDomain {
+                operation: "periodic_response",
+                needed: "continuous, or discrete at the record's rate",
+            });
+        }
     }
     let n = inputs.first().map_or(0, Vec::len);
     if inputs.len() != sys.ninputs() || inputs.iter().any(|u| u.len() != n) {

@@ -1,8 +1,9 @@
 //! The design models `avc tune` searches over, identified from the measured FRFs alone.
 
 use super::TuneError;
-use crate::paper::stages::{disturbance_generator, identify, IdentSpec, StageError};
+use crate::paper::stages::{disturbance_generator, identify, identify_as, IdentSpec, StageError};
 use avc_ident::frf::Frf;
+use avc_ident::identify::Target;
 use avc_ident::lti::StateSpace;
 
 /// Half-width of the window a resonance must dominate, relative to its frequency.
@@ -60,7 +61,8 @@ pub struct PlantModel {
     pub label: String,
     /// Band of the fit, Hz.
     pub band_hz: (f64, f64),
-    /// Continuous, real modal form, the FRF's channels.
+    /// Continuous (or discrete at the control period, from a control-rate FRF), the FRF's
+    /// channels.
     pub model: StateSpace,
     /// Relative FRF error of the fit (all channels).
     pub fit: f64,
@@ -81,12 +83,14 @@ pub struct DesignModels {
 impl DesignModels {
     /// Identify the candidates (module documentation of [`super`]): the plant on the target
     /// band (up to halfway between the last target resonance and the next, or the last line) and
-    /// on the whole plant FRF, `2 n` states for the `n` resonances of each; the generator with
-    /// `2 n` states for the disturbance FRF's resonances.
+    /// on the whole plant FRF, `2 n` states for the `n` resonances of each, in the domain
+    /// `plant_target`; the generator (continuous: only its modes matter) with `2 n` states for
+    /// the disturbance FRF's resonances.
     pub fn identify(
         plant: &Frf,
         disturbance: &Frf,
         target_modes: usize,
+        plant_target: Target,
     ) -> Result<Self, TuneError> {
         let plant_hi = plant.freqs_hz().last().copied().unwrap_or(0.0);
         let plant_modes_hz = resonances(plant, 0.0, plant_hi);
@@ -116,7 +120,7 @@ impl DesignModels {
                 fmin_hz: FMIN_HZ,
                 fmax_hz: hi,
             };
-            let id = identify(plant, spec)?;
+            let id = identify_as(plant, spec, plant_target)?;
             plants.push(PlantModel {
                 label: format!("{FMIN_HZ}-{hi:.0} Hz, {} states", 2 * n),
                 band_hz: (FMIN_HZ, hi),

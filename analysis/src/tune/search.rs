@@ -2,9 +2,10 @@
 
 use super::models::DesignModels;
 use super::TuneError;
-use crate::predict::{predict_design, MeasuredLoop, PredictSettings};
+use crate::predict::{predict_design, MeasuredLoop, PredictSettings, Sampling};
 use avc_control::design::{DesignConfig, RepetitiveDesign};
 use avc_ident::frf::Frf;
+use avc_ident::identify::Target;
 use serde::Serialize;
 
 /// `gamma` values tried (the prescribed degree of stability, eq. 18).
@@ -32,6 +33,10 @@ pub struct TuneSettings {
     pub amplification_db: f64,
     /// Smallest return-difference margin `sigma_min(I - L)` allowed over the lines.
     pub margin: f64,
+    /// How the FRFs were measured: by an analyser (continuous design models, the loop adds the
+    /// hold) or at the control rate (design plants identified in discrete time at the design's
+    /// period: what aliases is in them).
+    pub sampling: Sampling,
 }
 
 impl Default for TuneSettings {
@@ -46,6 +51,7 @@ impl Default for TuneSettings {
             judged_hz: (5.0, 800.0),
             amplification_db: 3.0,
             margin: 0.5,
+            sampling: Sampling::Analyser,
         }
     }
 }
@@ -309,7 +315,11 @@ pub fn tune(
             judged_hz: settings.judged_hz.1,
         });
     }
-    let models = DesignModels::identify(plant, disturbance, settings.target_modes)?;
+    let plant_target = match settings.sampling {
+        Sampling::Analyser => Target::Continuous { alpha: None },
+        Sampling::ControlRate => Target::Discrete { ts: base.ts },
+    };
+    let models = DesignModels::identify(plant, disturbance, settings.target_modes, plant_target)?;
     // the measured loop depends only on the channels and the period, the same for every candidate
     let probe = RepetitiveDesign::new(
         &models.plants[0].model,
@@ -319,7 +329,7 @@ pub fn tune(
             ..base.clone()
         },
     )?;
-    let measured = MeasuredLoop::for_design(plant, Some(disturbance), &probe)?;
+    let measured = MeasuredLoop::for_design(plant, Some(disturbance), &probe, settings.sampling)?;
     let problem = Problem {
         models: &models,
         base,

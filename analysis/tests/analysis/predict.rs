@@ -9,11 +9,11 @@ use avc_analysis::experiments::{
 };
 use avc_analysis::predict::{
     predict, predict_design, truth_loop, LoopChannels, MeasuredLoop, Outside, PredictError,
-    PredictSettings,
+    PredictSettings, Sampling,
 };
 use avc_analysis::rig::config::RigConfig;
 use avc_analysis::rig::excitation::{Band, Grid};
-use avc_analysis::rig::measure::{ExcitationPath, Experiment, Signal};
+use avc_analysis::rig::measure::{ExcitationPath, Experiment, Rate, Signal};
 use avc_control::design::{DesignConfig, RepetitiveDesign};
 use avc_control::linear::LinearController;
 use avc_ident::frf::{read_frf, Frf};
@@ -54,6 +54,7 @@ fn multisine_frfs() -> (Frf, Frf) {
                 grid: Grid::Full,
                 periods: 4,
             },
+            rate: Rate::Analyser,
             seed,
         };
         e.run(&config).unwrap().estimate.frf().clone()
@@ -96,7 +97,8 @@ fn settings(ctx: &ExperimentContext, measured: &MeasuredLoop) -> PredictSettings
 fn predicted_attenuation_against_the_simulated_random_test() {
     let design = design_with(|_| {});
     let (plant, dist) = multisine_frfs();
-    let measured = MeasuredLoop::for_design(&plant, Some(&dist), &design).unwrap();
+    let measured =
+        MeasuredLoop::for_design(&plant, Some(&dist), &design, Sampling::Analyser).unwrap();
     let ctx = ExperimentContext::new(&RigConfig::default(), &design, &BaselineSettings::default())
         .unwrap();
     let s = settings(&ctx, &measured);
@@ -190,7 +192,7 @@ fn prediction_from_exact_alias_free_frfs_equals_the_truth_loop() {
         None,
     )
     .unwrap();
-    let measured = MeasuredLoop::for_design(&exact, None, &design).unwrap();
+    let measured = MeasuredLoop::for_design(&exact, None, &design, Sampling::Analyser).unwrap();
     let ctx = ExperimentContext::new(&rig, &design, &BaselineSettings::default()).unwrap();
     let s = settings(&ctx, &measured);
     let predicted = predict_design(&measured, &design, &s).unwrap();
@@ -228,7 +230,8 @@ fn the_truth_loop_flags_the_fast_observer() {
         (no_filter, "no anti-aliasing", 2e-4, false),
     ] {
         let design = design_with(|c| c.observer.rf = rf);
-        let measured = MeasuredLoop::for_design(&plant, Some(&dist), &design).unwrap();
+        let measured =
+            MeasuredLoop::for_design(&plant, Some(&dist), &design, Sampling::Analyser).unwrap();
         let ctx = ExperimentContext::new(&rig, &design, &BaselineSettings::default()).unwrap();
         let s = settings(&ctx, &measured);
         let k = LinearController::repetitive_mpc(&design).unwrap();
@@ -244,6 +247,77 @@ fn the_truth_loop_flags_the_fast_observer() {
             truth.spectral_radius
         );
         assert_eq!(truth.unstable_eigenvalues.is_empty(), stable);
+    }
+}
+
+/// Multisine FRFs of `rig` over 0-1000 Hz measured by the controller's DAQ at the design's
+/// period (the plant and disturbance experiments of the dataset, seeds 1 and 2).
+fn control_rate_frfs(rig: &RigConfig, ts: f64) -> (Frf, Frf) {
+    let measure = |path, seed| {
+        let e = Experiment {
+            path,
+            band: Band {
+                f0: 0.0,
+                f1: 1000.0,
+            },
+            signal: Signal::Multisine {
+                grid: Grid::Full,
+                periods: 2,
+            },
+            rate: Rate::Control { ts },
+            seed,
+        };
+        e.run(rig).unwrap().estimate.frf().clone()
+    };
+    (
+        measure(ExcitationPath::Plant, 1),
+        measure(ExcitationPath::Disturbance, 2),
+    )
+}
+
+/// What an analyser cannot see and the controller's own DAQ can: on the rig without its
+/// anti-aliasing filter the fast observer (`rf = 2e-4`) is destabilised by the modes above
+/// 1 kHz folding into the band. The prediction from FRFs measured at the control rate
+/// (`Sampling::ControlRate`: hold and aliasing in the FRF) flags it like the truth loop, with the
+/// closed-loop poles the Nyquist count finds outside; on the default rig it agrees with the truth
+/// loop at every mode within 0.3 dB.
+#[test]
+fn control_rate_frfs_see_what_aliases() {
+    let mut no_filter = RigConfig::default();
+    no_filter.anti_aliasing.enabled = false;
+    for (rig, name, stable) in [
+        (RigConfig::default(), "default", true),
+        (no_filter, "no anti-aliasing", false),
+    ] {
+        let design = design_with(|c| c.observer.rf = 2e-4);
+        let (plant, dist) = control_rate_frfs(&rig, design.config.ts);
+        let measured =
+            MeasuredLoop::for_design(&plant, Some(&dist), &design, Sampling::ControlRate).unwrap();
+        let ctx = ExperimentContext::new(&rig, &design, &BaselineSettings::default()).unwrap();
+        let s = settings(&ctx, &measured);
+        let predicted = predict_design(&measured, &design, &s).unwrap();
+        let k = LinearController::repetitive_mpc(&design).unwrap();
+        let truth = truth_loop(&ctx, &k, measured.freqs_hz(), &s).unwrap();
+        eprintln!(
+            "{name} rig: predicted stable {} ({:?}), truth radius {:.6}",
+            predicted.stable, predicted.nyquist, truth.spectral_radius
+        );
+        assert_eq!(truth.stable, stable, "{name}");
+        assert_eq!(predicted.stable, stable, "{name}: {:?}", predicted.nyquist);
+        if stable {
+            for (a, b) in predicted.pairs[0].modes.iter().zip(&truth.pairs[0].modes) {
+                eprintln!(
+                    "  {:.2} Hz: predicted {:+.3} dB, truth {:+.3} dB",
+                    a.freq_hz, a.attenuation_db, b.attenuation_db
+                );
+                assert!(
+                    (a.attenuation_db - b.attenuation_db).abs() < 0.3,
+                    "{a:?} vs {b:?}"
+                );
+            }
+        } else {
+            assert!(predicted.nyquist.closed_loop_unstable_poles > 0);
+        }
     }
 }
 
@@ -304,7 +378,8 @@ fn nyquist_count_on_exact_data_matches_the_eigenvalues() {
                 })
                 .collect();
             let frf = Frf::new(freqs.clone(), sys.outputs().to_vec(), inputs, h, None).unwrap();
-            let measured = MeasuredLoop::for_design(&frf, None, &design).unwrap();
+            let measured =
+                MeasuredLoop::for_design(&frf, None, &design, Sampling::Analyser).unwrap();
             let actuators = full.select(&["piezo1", "piezo2"], &["ldv"]).unwrap();
             let outside = Outside::Model(&actuators);
             let p = predict(&measured, &k, outside, &PredictSettings::default()).unwrap();
@@ -335,7 +410,7 @@ fn bad_inputs_are_named_errors() {
     let design = design_with(|_| {});
     let (plant, dist) = frfs();
     // the disturbance FRF alone has no actuator columns
-    let e = MeasuredLoop::for_design(&dist, None, &design).unwrap_err();
+    let e = MeasuredLoop::for_design(&dist, None, &design, Sampling::Analyser).unwrap_err();
     assert!(
         matches!(&e, PredictError::MissingChannel { pair, .. } if pair == "ldv/piezo1"),
         "{e}"
@@ -350,16 +425,19 @@ fn bad_inputs_are_named_errors() {
         None,
     )
     .unwrap();
-    let e = MeasuredLoop::for_design(&plant, Some(&thinned), &design).unwrap_err();
+    let e =
+        MeasuredLoop::for_design(&plant, Some(&thinned), &design, Sampling::Analyser).unwrap_err();
     assert!(matches!(e, PredictError::GridMismatch { .. }), "{e}");
     // a design at another period than the prepared lines
     let channels = LoopChannels::of_design(&design);
-    let other = MeasuredLoop::new(&plant, Some(&dist), &channels, 1e-3).unwrap();
+    let other =
+        MeasuredLoop::new(&plant, Some(&dist), &channels, 1e-3, Sampling::Analyser).unwrap();
     let k = LinearController::repetitive_mpc(&design).unwrap();
     let e = predict(&other, &k, Outside::NoLoop, &PredictSettings::default()).unwrap_err();
     assert!(matches!(e, PredictError::SampleTime { .. }), "{e}");
     // NaN settings, a mode outside the lines
-    let measured = MeasuredLoop::for_design(&plant, Some(&dist), &design).unwrap();
+    let measured =
+        MeasuredLoop::for_design(&plant, Some(&dist), &design, Sampling::Analyser).unwrap();
     for s in [
         PredictSettings {
             modes_hz: vec![f64::NAN],
@@ -379,5 +457,5 @@ fn bad_inputs_are_named_errors() {
     };
     let e = predict(&measured, &k, Outside::NoLoop, &s).unwrap_err();
     assert!(matches!(e, PredictError::Eval(_)), "{e}");
-    assert!(MeasuredLoop::new(&plant, None, &channels, f64::NAN).is_err());
+    assert!(MeasuredLoop::new(&plant, None, &channels, f64::NAN, Sampling::Analyser).is_err());
 }
