@@ -5,6 +5,7 @@
 //! Defaults are the paper's Section 4 tuning; every interpretation choice is listed in
 //! `control/INTERPRETATION.md`.
 
+use crate::gramian::{observability_gramian, GramianError};
 use crate::internal_model::{AugmentedSystem, InternalModel, InternalModelError, ModeSelection};
 use crate::kalman::{steady_state, KalmanError, KalmanTuning};
 use crate::modal_weights::{mode_projectors, process_noise};
@@ -53,12 +54,27 @@ impl Default for ObserverSettings {
     }
 }
 
+/// The metric in which the DRC feed-forward fits `B G ~ H` (issue 14 item 5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DrcMetric {
+    /// The paper's `G = (B'B)^-1 B'H`: Euclidean in the plant's state coordinates (what it reaches
+    /// depends on the realisation's scaling).
+    #[default]
+    State,
+    /// `G = (B'WB)^-1 B'WH` with the observability Gramian `W` of the discrete plant: the output
+    /// energy of the uncancelled `(H - B G) d`, the same in every coordinate system.
+    Output,
+}
+
 /// Disturbance rejection control (section 2.6): RLS estimate of d fed forward.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DrcSettings {
     /// Feed the RLS estimate forward (MPC+DRC) or not (repetitive MPC alone).
     pub enabled: bool,
+    /// The metric of the feed-forward fit `B G ~ H` ([`DrcMetric`]).
+    pub metric: DrcMetric,
     /// Forgetting factor lambda in (0, 1].
     pub lambda: f64,
     /// Initial covariance `P0 = p0 I`.
@@ -69,6 +85,7 @@ impl Default for DrcSettings {
     fn default() -> Self {
         DrcSettings {
             enabled: true,
+            metric: DrcMetric::State,
             lambda: 0.7,
             p0: 1e6,
         }
@@ -144,9 +161,12 @@ pub enum DesignError {
         field: &'static str,
         problem: String,
     },
-    /// The DRC feed-forward gain `(B^T B)^-1 B^T H` is not defined.
+    /// The DRC feed-forward gain `(B^T W B)^-1 B^T W H` is not defined.
     #[error("DRC feed-forward: {0}")]
     FeedForward(#[from] RlsError),
+    /// The output metric of the DRC fit needs a stable plant.
+    #[error("DRC feed-forward: {0}")]
+    Gramian(#[from] GramianError),
 }
 
 /// The discrete plant split into actuator and disturbance channels.
@@ -219,7 +239,8 @@ pub struct RepetitiveDesign {
     pub kalman_gain: Mat<f64>,
     /// Eigenvalues of `A_aug - Kf C_aug`, decreasing modulus.
     pub observer_eigenvalues: Vec<Complex64>,
-    /// DRC feed-forward `G = (B^T B)^-1 B^T H`; the controller adds `-G d_hat`.
+    /// DRC feed-forward `G = (B^T W B)^-1 B^T W H` (`W = I`: the paper's, or the observability
+    /// Gramian, [`DrcMetric`]); the controller adds `-G d_hat`.
     pub drc_gain: Mat<f64>,
     /// Spectral radius of the complete linear loop (plant + steady Kalman + `Gamma^-1` filter),
     /// see [`full_loop_radius`].
@@ -300,7 +321,15 @@ impl RepetitiveDesign {
         let kf = steady_state(&aug.a, &aug.c, &kalman_tuning.qf, &kalman_tuning.rf)?;
         let kalman_gain = kf.gains.predictor;
         let observer_eigenvalues = kf.observer_poles;
-        let drc_gain = FeedForward::new(dp.sys.b(), &dp.h)?.gain().clone();
+        let drc_gain = match config.drc.metric {
+            DrcMetric::State => FeedForward::new(dp.sys.b(), &dp.h)?,
+            DrcMetric::Output => {
+                let w = observability_gramian(dp.sys.a(), dp.sys.c())?;
+                FeedForward::weighted(dp.sys.b(), &dp.h, &w)?
+            }
+        }
+        .gain()
+        .clone();
         let full_loop_radius = full_loop_radius(&mpc, &observer_eigenvalues, &aug.gamma);
         Ok(RepetitiveDesign {
             config: config.clone(),

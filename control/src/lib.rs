@@ -4,6 +4,7 @@
 //! - [`kalman`]: the Kalman filter of the paper's eq. (8): time-varying and steady gains, observer;
 //! - [`qp`]: Hildreth's QP (Wang 2009) with a relative stopping rule and warm start;
 //! - [`rls`]: the RLS disturbance estimator and feed-forward of the paper's section 2.6;
+//! - [`gramian`]: the observability Gramian (the coordinate-free metric of the DRC's fit);
 //! - [`internal_model`]: Gamma(q^-1) from the disturbance generator and the augmented system (eq. 6);
 //! - [`laguerre`]: Wang's discrete Laguerre networks (eq. 13-15);
 //! - [`modal_weights`]: mode-dependent controller and observer weights (spectral projectors);
@@ -26,6 +27,7 @@ pub mod controller;
 pub mod design;
 pub mod design_config;
 pub mod design_file;
+pub mod gramian;
 pub mod internal_model;
 pub mod kalman;
 pub mod laguerre;

@@ -18,7 +18,9 @@
 //!
 //! Feed-forward: the estimate enters the control channel through `u_ff = -G d_hat` with
 //! `G = (B'B)^-1 B'H`, the least-squares fit `B G ~ H`: `B u_ff` cancels the part of `H d` that
-//! lies in range(B) (the sign the paper leaves implicit; REFERENCE.md section 9 item 18).
+//! lies in range(B) (the sign the paper leaves implicit; REFERENCE.md section 9 item 18). That fit
+//! depends on the state coordinates; [`FeedForward::weighted`] makes it in a metric `W` instead
+//! (the observability Gramian: the output energy of what is left, coordinate-free).
 
 use crate::check::{self, MatrixError};
 use faer::linalg::solvers::Solve;
@@ -259,18 +261,36 @@ pub struct FeedForward {
 }
 
 impl FeedForward {
-    /// `G = (B'B)^-1 B'H` for B n x m (full column rank) and H n x r.
+    /// The paper's `G = (B'B)^-1 B'H` for B n x m (full column rank) and H n x r: the fit `B G ~ H`
+    /// in the Euclidean metric of the state coordinates.
     pub fn new(b: &Mat<f64>, h: &Mat<f64>) -> Result<Self, RlsError> {
-        check::shape("h", h, b.nrows(), h.ncols())?;
+        Self::weighted(b, h, &Mat::identity(b.nrows(), b.nrows()))
+    }
+
+    /// `G = (B'WB)^-1 B'WH`: the fit `B G ~ H` in the metric `W` (symmetric, positive
+    /// semidefinite, `B'WB` nonsingular). With the observability Gramian
+    /// ([`crate::gramian::observability_gramian`]) it minimises the output energy of the
+    /// residual `(H - B G) d`, whatever the state coordinates.
+    pub fn weighted(b: &Mat<f64>, h: &Mat<f64>, w: &Mat<f64>) -> Result<Self, RlsError> {
+        let n = b.nrows();
+        check::shape("h", h, n, h.ncols())?;
+        check::shape("w", w, n, n)?;
         check::finite("b", b)?;
         check::finite("h", h)?;
-        let btb = b.transpose() * b;
-        let llt = btb
+        check::finite("w", w)?;
+        let wb = w * b;
+        let btwb = check::symmetrised(&(b.transpose() * &wb));
+        let llt = btwb
             .llt(Side::Lower)
             .map_err(|_| RlsError::RankDeficient("b"))?;
-        let gain = llt.solve(b.transpose() * h);
+        let gain = llt.solve(wb.transpose() * h);
+        Ok(Self::from_gain(gain))
+    }
+
+    /// A feed-forward with a given gain `G` (m x r).
+    pub fn from_gain(gain: Mat<f64>) -> Self {
         let g = row_major(&gain);
-        Ok(Self { gain, g })
+        Self { gain, g }
     }
 
     /// `G` (m x r).
@@ -336,6 +356,49 @@ fn cholesky_solve(s: &mut [f64], r: usize, rhs: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::gramian::observability_gramian;
+
+    /// The paper's gain changes with the state coordinates (`x = T z`: `B -> T^-1 B`,
+    /// `H -> T^-1 H`), the Gramian-weighted one does not (`W -> T' W T`).
+    #[test]
+    fn the_output_metric_gain_is_coordinate_free() {
+        let a = Mat::from_fn(4, 4, |i, j| {
+            [
+                [0.99, 0.1, 0.0, 0.0],
+                [-0.1, 0.99, 0.0, 0.0],
+                [0.0, 0.0, 0.9, 0.3],
+                [0.0, 0.0, -0.3, 0.9],
+            ][i][j]
+        });
+        let b = Mat::from_fn(4, 2, |i, j| {
+            [[1.0, 0.0], [0.0, 0.5], [0.2, 1.0], [0.0, 0.3]][i][j]
+        });
+        let h = Mat::from_fn(4, 1, |i, _| [0.3, 1.0, 0.5, -0.2][i]);
+        let c = Mat::from_fn(1, 4, |_, j| [1.0, 0.0, 0.5, 0.1][j]);
+        let t = Mat::from_fn(4, 4, |i, j| {
+            if i == j {
+                [1.0, 1.0, 10.0, 0.1][i]
+            } else {
+                0.0
+            }
+        });
+        let t_inv = Mat::from_fn(4, 4, |i, j| if i == j { 1.0 / t[(i, i)] } else { 0.0 });
+        let (bz, hz) = (&t_inv * &b, &t_inv * &h);
+        let (az, cz) = (&t_inv * &a * &t, &c * &t);
+        let paper = |b: &Mat<f64>, h: &Mat<f64>| FeedForward::new(b, h).unwrap().gain().clone();
+        let output = |a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, h: &Mat<f64>| {
+            let w = observability_gramian(a, c).unwrap();
+            FeedForward::weighted(b, h, &w).unwrap().gain().clone()
+        };
+        let (g, gz) = (output(&a, &b, &c, &h), output(&az, &bz, &cz, &hz));
+        assert!((&g - &gz).norm_l2() < 1e-9 * g.norm_l2(), "{g:?} vs {gz:?}");
+        let (p, pz) = (paper(&b, &h), paper(&bz, &hz));
+        assert!((&p - &pz).norm_l2() > 0.1 * p.norm_l2(), "{p:?} vs {pz:?}");
+        // W = I is the paper's fit.
+        let i4 = Mat::<f64>::identity(4, 4);
+        let pw = FeedForward::weighted(&b, &h, &i4).unwrap().gain().clone();
+        assert!((&pw - &p).norm_l2() < 1e-14 * p.norm_l2());
+    }
 
     #[test]
     fn two_dimensional_estimate_recovers_a_constant_disturbance() {

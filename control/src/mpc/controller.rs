@@ -224,7 +224,7 @@ impl RepetitiveMpc {
                 initial_covariance: d.config.drc.p0,
             },
         )?;
-        let feed_forward = FeedForward::new(d.plant.sys.b(), &d.plant.h)?;
+        let feed_forward = FeedForward::from_gain(d.drc_gain.clone());
         let o = &d.config.observer;
         let fallback = RolloutFallback::new(
             d.plant.sys.a(),
