@@ -13,3 +13,4 @@ mod overload;
 mod predict;
 mod rig_dataset;
 mod sim_alloc;
+mod tune;
