@@ -87,6 +87,7 @@ fn bench_online(c: &mut Criterion) {
         measurement_noise: Mat::from_fn(1, 1, |_, _| 1e-6),
         u_max: vec![200.0; 2],
         form: EstimateForm::Current,
+        measurement: Default::default(),
     };
     let mut lqg = Lqg::new(&plant, &hd, &settings).unwrap();
     let mut u = [0.0; 2];

@@ -7,6 +7,7 @@
 
 use crate::internal_model::{AugmentedSystem, InternalModel, InternalModelError, ModeSelection};
 use crate::kalman::{steady_state, KalmanError, KalmanTuning};
+use crate::measurement::{MeasurementCheck, MeasurementCheckError};
 use crate::modal_weights::{mode_projectors, process_noise};
 use crate::mpc::constraints::{ConstraintError, ConstraintSettings, InputConstraints};
 use crate::mpc::design::{MpcDesign, MpcDesignError, MpcSettings};
@@ -97,6 +98,9 @@ pub struct DesignConfig {
     pub drc: DrcSettings,
     /// What the MPC does while the actuators saturate (issue 7).
     pub saturation: SaturationSettings,
+    /// The check of every measurement sample ([`crate::measurement`], issue 17), for the MPC
+    /// and the baselines run beside it.
+    pub measurement: MeasurementCheck,
 }
 
 impl Default for DesignConfig {
@@ -110,6 +114,7 @@ impl Default for DesignConfig {
             observer: ObserverSettings::default(),
             drc: DrcSettings::default(),
             saturation: SaturationSettings::default(),
+            measurement: MeasurementCheck::default(),
         }
     }
 }
@@ -147,6 +152,9 @@ pub enum DesignError {
     /// The DRC feed-forward gain `(B^T B)^-1 B^T H` is not defined.
     #[error("DRC feed-forward: {0}")]
     FeedForward(#[from] RlsError),
+    /// A `[measurement]` setting is out of range.
+    #[error("config `measurement`: {0}")]
+    Measurement(#[from] MeasurementCheckError),
 }
 
 /// The discrete plant split into actuator and disturbance channels.
@@ -281,6 +289,7 @@ impl RepetitiveDesign {
                 });
             }
         }
+        config.measurement.validate()?;
         let dp = DiscretePlant::new(plant, config.ts, &config.disturbance_inputs)?;
         let selection = match ModeSelection::parse(&config.internal_model)? {
             ModeSelection::FirstPlantMode => ModeSelection::Nearest(vec![first_mode_hz(&dp.sys)?]),

@@ -311,6 +311,14 @@ impl Observer {
         self.filtered.gemv(1.0, kf, &self.innovation, 1.0);
     }
 
+    /// Drop the sample of the last [`Observer::measure`] (rejected by the measurement check,
+    /// [`crate::measurement`]): zero innovation, `X_hat(k|k) = X_hat(k|k-1)`, so the next
+    /// [`Observer::propagate`] predicts open loop and nothing of the sample enters the state.
+    pub fn discard_measurement(&mut self) {
+        self.innovation.fill(0.0);
+        self.filtered.copy_from(&self.predicted);
+    }
+
     /// `X_hat(k+1|k) = A X_hat(k|k-1) + B u(k) + Kp(k) e(k)`, then `k += 1`. `u` must have
     /// [`Observer::ninputs`] entries.
     pub fn propagate(&mut self, u: &[f64]) {
@@ -338,6 +346,14 @@ impl Observer {
     /// The innovation `y(k) - C X_hat(k|k-1)` of the last [`Observer::measure`].
     pub fn innovation(&self) -> &[f64] {
         self.innovation.as_slice()
+    }
+}
+
+impl SteadyKalman {
+    /// `sqrt(S_ii)`: the standard deviation of each output's innovation in steady state.
+    pub fn innovation_sd(&self) -> Vec<f64> {
+        let s = &self.innovation_covariance;
+        (0..s.nrows()).map(|i| s[(i, i)].max(0.0).sqrt()).collect()
     }
 }
 

@@ -13,6 +13,7 @@
 //! - [`step_timing`]: the wall time of the MPC's online step (the figure `avc design` prints);
 //! - [`design_file`]: reading a design JSON back (rebuilt from its stored models, checked);
 //! - [`lqg`], [`pid`]: the baseline controllers of issue 7;
+//! - [`measurement`]: the measurement check every controller applies to each sample (issue 17);
 //! - [`linear`]: every controller's unconstrained law as a discrete state-space `K(z)` and its
 //!   frequency response (closed-loop prediction);
 //! - [`check`]: the shared [`check::MatrixError`] for malformed matrix arguments;
@@ -31,6 +32,7 @@ pub mod kalman;
 pub mod laguerre;
 pub mod linear;
 pub mod lqg;
+pub mod measurement;
 pub mod modal_weights;
 pub mod mpc;
 pub mod pid;

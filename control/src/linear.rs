@@ -336,6 +336,7 @@ mod tests {
     use crate::controller::Controller;
     use crate::design::{full_loop_matrix, DesignConfig};
     use crate::lqg::{Lqg, LqgSettings};
+    use crate::measurement::MeasurementCheck;
     use crate::mpc::controller::{RepetitiveMpc, RuntimeOptions, SaturationHandling};
     use crate::pid::{AntiWindup, PidChannel};
     use avc_ident::model_io::read_model;
@@ -437,6 +438,7 @@ mod tests {
                     time_varying_observer: false,
                     constrained: false,
                     saturation: SaturationHandling::Paper,
+                    measurement: MeasurementCheck::off(),
                     ..RuntimeOptions::from_design(&d)
                 };
                 online(&mut RepetitiveMpc::new(&d, opts).unwrap(), &ys)
@@ -542,6 +544,7 @@ mod tests {
                 },
             ],
             anti_windup: AntiWindup::Clamping,
+            measurement: MeasurementCheck::off(),
         };
         let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         let k = LinearController::pid(&settings, &names(&["ldv"]), &names(&["p1", "p2"])).unwrap();
@@ -559,6 +562,7 @@ mod tests {
                 measurement_noise: Mat::<f64>::identity(1, 1) * faer::Scale(1e-6),
                 u_max: vec![1e12; 2],
                 form,
+                measurement: MeasurementCheck::off(),
             };
             let mut lqg = Lqg::new(plant, &d.plant.h, &s).unwrap();
             let k = LinearController::lqg(plant, lqg.design(), form).unwrap();

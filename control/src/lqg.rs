@@ -14,10 +14,16 @@
 //! [`EstimateForm`] chooses the state the regulator uses: `x_hat(k|k)` (MATLAB `lqgreg(...,
 //! 'current')`, the default: the measurement of the same sample is used) or `x_hat(k|k-1)`
 //! (`lqgreg` default, one sample of estimator delay, the form of the paper's eq. 8).
+//!
+//! Every sample goes through the measurement check ([`crate::measurement`]; the innovation
+//! test on the estimator's steady innovation covariance): a rejected one is dropped (the
+//! estimator predicts open loop), and the command is multiplied by the check's gain before the
+//! clip, the observer propagated with the result.
 
 use crate::check::{self, MatrixError};
 use crate::controller::{Controller, Telemetry};
 use crate::kalman::{self, GainSchedule, KalmanError, Observer, SteadyKalman};
+use crate::measurement::{MeasurementCheck, MeasurementCheckError, MeasurementGuard};
 use crate::riccati::{self, Lqr, RiccatiError};
 use avc_ident::lti::{Domain, StateSpace};
 use faer::Mat;
@@ -42,6 +48,9 @@ pub enum LqgError {
     /// The estimator design failed.
     #[error("lqg: estimator: {0}")]
     Estimator(#[from] KalmanError),
+    /// The measurement check's settings.
+    #[error("lqg: {0}")]
+    Measurement(#[from] MeasurementCheckError),
 }
 
 /// Which estimate the regulator uses.
@@ -69,6 +78,8 @@ pub struct LqgSettings {
     pub u_max: Vec<f64>,
     /// State estimate used by the regulator.
     pub form: EstimateForm,
+    /// The check of each measurement sample.
+    pub measurement: MeasurementCheck,
 }
 
 /// The offline LQG design.
@@ -92,6 +103,7 @@ pub struct Lqg {
     u_max: Vec<f64>,
     k: DMatrix<f64>,
     observer: Observer,
+    guard: MeasurementGuard,
     u: DVector<f64>,
 }
 
@@ -134,6 +146,12 @@ impl Lqg {
         closed_loop_poles.extend(estimator.observer_poles.iter().copied());
         let closed_loop_poles = sort_by_modulus(closed_loop_poles);
         let observer = Observer::new(a, b, c, &GainSchedule::steady(&estimator))?;
+        let guard = MeasurementGuard::new(
+            &settings.measurement,
+            ts,
+            p,
+            Some(&estimator.innovation_sd()),
+        )?;
         let k = kalman::to_na(&regulator.k);
         Ok(Self {
             design: LqgDesign {
@@ -146,6 +164,7 @@ impl Lqg {
             u_max: settings.u_max.clone(),
             k,
             observer,
+            guard,
             u: DVector::zeros(m),
         })
     }
@@ -180,18 +199,25 @@ impl Controller for Lqg {
 
     fn reset(&mut self) {
         self.observer.reset();
+        self.guard.reset();
         self.u.fill(0.0);
     }
 
     fn step(&mut self, y: &[f64], u: &mut [f64]) {
+        let screened = self.guard.screen(y);
         self.observer.measure(y);
+        let accepted = screened && self.guard.innovation_ok(self.observer.innovation());
+        if !accepted {
+            self.observer.discard_measurement();
+        }
+        let gain = self.guard.conclude(accepted);
         let x = match self.form {
             EstimateForm::Current => self.observer.filtered(),
             EstimateForm::Predicted => self.observer.predicted(),
         };
         for (i, ui) in self.u.iter_mut().enumerate() {
             let v: f64 = -(0..x.len()).map(|j| self.k[(i, j)] * x[j]).sum::<f64>();
-            *ui = v.clamp(-self.u_max[i], self.u_max[i]);
+            *ui = MeasurementGuard::finite(gain * v).clamp(-self.u_max[i], self.u_max[i]);
         }
         self.observer.propagate(self.u.as_slice());
         u.copy_from_slice(self.u.as_slice());
@@ -199,7 +225,12 @@ impl Controller for Lqg {
 
     fn telemetry(&self) -> Telemetry {
         Telemetry {
-            output_error: self.observer.innovation().first().copied(),
+            output_error: self
+                .observer
+                .innovation()
+                .first()
+                .copied()
+                .filter(|_| self.guard.accepted()),
             disturbance_estimate: None,
         }
     }

@@ -21,8 +21,15 @@
 //! - `BackCalculation { tracking_time: Tt }`: `s <- s + (Ts / Tt) (w_sat - w)` after every sample
 //!   (Astrom and Hagglund, *PID Controllers*, 1995, section 3.5), which bleeds the integral
 //!   back towards the value that just reaches the limit, with time constant `Tt`.
+//!
+//! Every sample goes through the measurement check ([`crate::measurement`]; no innovation
+//! test: the PID has no model): through a rejected sample the integral, the derivative state
+//! and the command hold, the command multiplied by the check's gain (it ramps to 0 through a
+//! long gap); the first accepted sample after a gap restarts the difference `e(k) - e(k-1)`
+//! from itself, so the re-entry has no derivative kick.
 
 use crate::controller::{Controller, Telemetry};
+use crate::measurement::{MeasurementCheck, MeasurementCheckError, MeasurementGuard};
 
 /// Why a PID configuration is invalid.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -51,6 +58,9 @@ pub enum PidError {
     /// The tracking time of back-calculation is not finite and > 0.
     #[error("pid: back-calculation tracking time must be finite and > 0, found {0}")]
     TrackingTime(f64),
+    /// The measurement check's settings.
+    #[error("pid: {0}")]
+    Measurement(#[from] MeasurementCheckError),
 }
 
 /// One actuator channel's gains and limits.
@@ -90,6 +100,8 @@ pub struct PidSettings {
     pub channels: Vec<PidChannel>,
     /// Anti-windup scheme for all channels.
     pub anti_windup: AntiWindup,
+    /// The check of each measurement sample.
+    pub measurement: MeasurementCheck,
 }
 
 impl PidSettings {
@@ -116,6 +128,7 @@ impl PidSettings {
                 channel(33.14166049, 87.73757442, -0.03688609383),
             ],
             anti_windup: AntiWindup::Clamping,
+            measurement: MeasurementCheck::default(),
         }
     }
 }
@@ -126,6 +139,8 @@ struct ChannelState {
     integral: f64,
     derivative: f64,
     previous: f64,
+    /// The last command before the check's gain, held through rejected samples.
+    command: f64,
 }
 
 /// The running PID controller (allocation-free [`Controller::step`]).
@@ -133,6 +148,7 @@ struct ChannelState {
 pub struct Pid {
     settings: PidSettings,
     state: Vec<ChannelState>,
+    guard: MeasurementGuard,
 }
 
 impl Pid {
@@ -180,7 +196,13 @@ impl Pid {
             }
         }
         let state = vec![ChannelState::default(); settings.channels.len()];
-        Ok(Self { settings, state })
+        let guard =
+            MeasurementGuard::new(&settings.measurement, settings.ts, settings.noutputs, None)?;
+        Ok(Self {
+            settings,
+            state,
+            guard,
+        })
     }
 
     /// The configuration in use.
@@ -204,10 +226,14 @@ impl Controller for Pid {
 
     fn reset(&mut self) {
         self.state.fill(ChannelState::default());
+        self.guard.reset();
     }
 
     fn step(&mut self, y: &[f64], u: &mut [f64]) {
         let ts = self.settings.ts;
+        let after_gap = self.guard.gap() > 0;
+        let accepted = self.guard.screen(y);
+        let gain = self.guard.conclude(accepted);
         for ((c, s), ui) in self
             .settings
             .channels
@@ -215,7 +241,14 @@ impl Controller for Pid {
             .zip(self.state.iter_mut())
             .zip(u.iter_mut())
         {
+            if !accepted {
+                *ui = gain * s.command;
+                continue;
+            }
             let e = y[c.output];
+            if after_gap {
+                s.previous = e;
+            }
             let increment = c.ki * ts * e;
             s.integral += increment;
             let alpha = c.derivative_filter / (c.derivative_filter + ts);
@@ -233,7 +266,8 @@ impl Controller for Pid {
                     s.integral += ts / tracking_time * (w_sat - w);
                 }
             }
-            *ui = -w_sat;
+            s.command = -w_sat;
+            *ui = gain * s.command;
         }
     }
 
@@ -259,6 +293,8 @@ mod tests {
                 u_max: 1.0,
             }],
             anti_windup,
+            // constant errors on purpose: no frozen-sensor test
+            measurement: MeasurementCheck::off(),
         })
         .unwrap()
     }
@@ -337,6 +373,7 @@ mod tests {
                 u_max: f64::INFINITY,
             }],
             anti_windup: AntiWindup::Clamping,
+            measurement: MeasurementCheck::default(),
         })
         .unwrap();
         // A unit-slope ramp e = k Ts (from e(-1) = 0 = e(0)): D(k) = 1 - alpha^k, alpha = 0.8.

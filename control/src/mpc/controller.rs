@@ -17,6 +17,15 @@
 //! The observer update is deferred to the next step so that a saturating actuator stage can
 //! report the input really applied before it enters the internal-model filter and the observer.
 //!
+//! Faults in the measurement ([`crate::measurement`]): every sample goes through the
+//! [`MeasurementGuard`] before step 2 (not finite, out of range, frozen, innovation outside
+//! `innovation_sigmas` standard deviations of the steady innovation covariance `C_aug P C_aug' +
+//! Rf`). A rejected sample is dropped (zero innovation in both observers, the RLS estimate held
+//! over the next period), the move is computed on the open-loop prediction, and the command is
+//! multiplied by the guard's gain (1 through short gaps, ramping to 0 through long ones and
+//! back after them); the scaled command is what enters the `Gamma^-1` history and the
+//! observers, so the internal state stays that of the input really commanded.
+//!
 //! Saturation handling ([`SaturationHandling`], `control/INTERPRETATION.md` item 21): `Paper`
 //! stops here. `Rollout` (the default) clamps the command to the limits itself and records the
 //! clamped value as applied, and hands the actuators to the open-loop rollout
@@ -32,6 +41,7 @@ use super::rollout::{RolloutError, RolloutFallback};
 use crate::controller::{Controller, Telemetry};
 use crate::design::RepetitiveDesign;
 use crate::kalman::{steady_state, GainSchedule, KalmanError, Observer};
+use crate::measurement::{MeasurementCheck, MeasurementCheckError, MeasurementGuard};
 use crate::qp::{Hildreth, HildrethSettings, QpError, QpStatus};
 use crate::rls::{DisturbanceEstimator, FeedForward, RlsError, RlsSettings};
 use faer::linalg::solvers::Solve;
@@ -55,6 +65,8 @@ pub struct RuntimeOptions {
     pub hold_steps: usize,
     /// Net violating steps before the fallback takes over.
     pub patience_steps: usize,
+    /// The check of each measurement sample ([`crate::measurement`]).
+    pub measurement: MeasurementCheck,
 }
 
 impl RuntimeOptions {
@@ -68,6 +80,7 @@ impl RuntimeOptions {
             saturation: d.config.saturation.handling,
             hold_steps: (d.config.saturation.hold / d.config.ts).round() as usize,
             patience_steps: (d.config.saturation.patience / d.config.ts).round() as usize,
+            measurement: d.config.measurement.clone(),
         }
     }
 }
@@ -87,6 +100,9 @@ pub enum ControllerBuildError {
     /// The saturation fallback.
     #[error("saturation fallback: {0}")]
     Rollout(#[from] RolloutError),
+    /// The measurement check's settings.
+    #[error("{0}")]
+    Measurement(#[from] MeasurementCheckError),
     /// `Omega` could not be inverted.
     #[error("the MPC Hessian Omega is singular")]
     SingularHessian,
@@ -157,6 +173,10 @@ pub struct RepetitiveMpc {
     estimator: DisturbanceEstimator,
     feed_forward: FeedForward,
     fallback: RolloutFallback,
+    guard: MeasurementGuard,
+    /// Whether the RLS regression of the coming period may learn (the sample that closed the
+    /// last period was accepted).
+    learn: bool,
     // state
     in_fallback: bool,
     calm_steps: usize,
@@ -196,6 +216,7 @@ impl RepetitiveMpc {
         if (0..n_eta).any(|i| (0..na).any(|j| !k_eta[(i, j)].is_finite())) {
             return Err(ControllerBuildError::SingularHessian);
         }
+        let steady = steady_state(&aug.a, &aug.c, &d.kalman_tuning.qf, &d.kalman_tuning.rf)?;
         let schedule = if opts.time_varying_observer {
             GainSchedule::time_varying(
                 &aug.a,
@@ -205,13 +226,14 @@ impl RepetitiveMpc {
                 KALMAN_SCHEDULE_MAX,
             )?
         } else {
-            GainSchedule::steady(&steady_state(
-                &aug.a,
-                &aug.c,
-                &d.kalman_tuning.qf,
-                &d.kalman_tuning.rf,
-            )?)
+            GainSchedule::steady(&steady)
         };
+        let guard = MeasurementGuard::new(
+            &opts.measurement,
+            d.config.ts,
+            p,
+            Some(&steady.innovation_sd()),
+        )?;
         let observer = Observer::new(&aug.a, &aug.b, &aug.c, &schedule)?;
         let qp = Hildreth::new(&d.mpc.omega, &d.constraints.m, opts.qp)?;
         let estimator = DisturbanceEstimator::new(
@@ -254,6 +276,8 @@ impl RepetitiveMpc {
             estimator,
             feed_forward,
             fallback,
+            guard,
+            learn: true,
             in_fallback: false,
             calm_steps: 0,
             hold_steps: opts.hold_steps,
@@ -318,12 +342,15 @@ impl RepetitiveMpc {
             self.fallback.applied(&self.pending_applied);
         }
         if self.opts.drc {
-            self.update_drc();
+            self.update_drc(self.learn);
         }
     }
 
-    /// RLS on eq. (20) and the feed-forward `u_ff = -G d_hat`.
-    fn update_drc(&mut self) {
+    /// RLS on eq. (20) and the feed-forward `u_ff = -G d_hat`; with `learn` false (the period
+    /// closed on a rejected sample: `x_hat(k)` is an open-loop prediction, its regression
+    /// residual carries no information) the estimate and the feed-forward hold and only the
+    /// state histories move on.
+    fn update_drc(&mut self, learn: bool) {
         let n = self.n;
         // x_hat_plant(k) = x_f(k) - sum alpha_i x_hat_plant(k-i)
         let x_hat = self.observer.predicted();
@@ -334,11 +361,13 @@ impl RepetitiveMpc {
             }
             self.x_plant_new[r] = v;
         }
-        let d_hat = self
-            .estimator
-            .update(&self.x_plant_new, &self.x_plant, &self.pending_applied);
-        self.d_hat.copy_from_slice(d_hat);
-        self.feed_forward.apply(&self.d_hat, &mut self.u_ff);
+        if learn {
+            let d_hat =
+                self.estimator
+                    .update(&self.x_plant_new, &self.x_plant, &self.pending_applied);
+            self.d_hat.copy_from_slice(d_hat);
+            self.feed_forward.apply(&self.d_hat, &mut self.u_ff);
+        }
         self.x_plant.copy_from_slice(&self.x_plant_new);
         push_history(&mut self.x_plant_past, n, &self.x_plant_new);
     }
@@ -375,6 +404,11 @@ impl RepetitiveMpc {
             Err(_) => self.stats.not_converged += 1,
         }
         true
+    }
+
+    /// The measurement check's rejections since the last reset.
+    pub fn rejections(&self) -> crate::measurement::RejectionStats {
+        self.guard.stats()
     }
 
     /// Whether the rollout fallback drives the actuators now.
@@ -454,6 +488,8 @@ impl Controller for RepetitiveMpc {
         self.stats = QpStats::default();
         self.qp.reset();
         self.estimator.reset();
+        self.guard.reset();
+        self.learn = true;
     }
 
     fn step(&mut self, y: &[f64], u: &mut [f64]) {
@@ -461,10 +497,17 @@ impl Controller for RepetitiveMpc {
             self.finish_previous_period();
         }
         self.started = true;
+        let screened = self.guard.screen(y);
         self.observer.measure(y);
+        let accepted = screened && self.guard.innovation_ok(self.observer.innovation());
+        if !accepted {
+            self.observer.discard_measurement();
+        }
+        let gain = self.guard.conclude(accepted);
+        self.learn = accepted;
         let rollout = self.opts.saturation == SaturationHandling::Rollout;
         if rollout {
-            self.fallback.measure(y);
+            self.fallback.measure(y, accepted);
         }
         let violated = self.solve_move(!(rollout && self.in_fallback));
         let use_fallback = rollout && self.select_fallback(violated);
@@ -484,6 +527,7 @@ impl Controller for RepetitiveMpc {
             }
         }
         for (i, ui) in u.iter_mut().enumerate().take(m) {
+            self.pending_applied[i] = MeasurementGuard::finite(gain * self.pending_applied[i]);
             if rollout {
                 let lim = self.constraints.umax[i];
                 self.pending_applied[i] = self.pending_applied[i].clamp(-lim, lim);
@@ -495,7 +539,13 @@ impl Controller for RepetitiveMpc {
 
     fn telemetry(&self) -> Telemetry {
         Telemetry {
-            output_error: self.observer.innovation().first().copied(),
+            // a rejected sample has no output error
+            output_error: self
+                .observer
+                .innovation()
+                .first()
+                .copied()
+                .filter(|_| self.guard.accepted()),
             disturbance_estimate: if self.opts.drc {
                 self.d_hat.first().copied()
             } else {

@@ -367,9 +367,13 @@ impl RolloutFallback {
         self.u.fill(0.0);
     }
 
-    /// Take `y(k)` (the estimator's measurement update; cheap, run at every step).
-    pub fn measure(&mut self, y: &[f64]) {
+    /// Take `y(k)` (the estimator's measurement update; cheap, run at every step); with
+    /// `accepted` false (rejected by the measurement check) the estimator predicts open loop.
+    pub fn measure(&mut self, y: &[f64], accepted: bool) {
         self.observer.measure(y);
+        if !accepted {
+            self.observer.discard_measurement();
+        }
     }
 
     /// The rollout command for the last measured `y(k)` (solves the box QP).
@@ -486,11 +490,11 @@ mod tests {
         let (a, b, c, h, gamma) = one_mode(0.0);
         let mut f =
             RolloutFallback::new(&a, &b, &c, &h, &gamma, &[2.0], (1e-9, 1e-9, 1e-4)).unwrap();
-        f.measure(&[0.0]);
+        f.measure(&[0.0], true);
         assert_eq!(f.command(), &[0.0]);
         for y in [1e-3, 1.0, -1e3] {
             f.reset();
-            f.measure(&[y]);
+            f.measure(&[y], true);
             let u = f.command()[0];
             assert!(u.abs() <= 2.0 + 1e-12 && u != 0.0, "y = {y}: u = {u}");
         }

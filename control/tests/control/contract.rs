@@ -59,6 +59,7 @@ fn every_controller_keeps_the_contract() {
             measurement_noise: Mat::<f64>::identity(p, p) * faer::Scale(1e-6),
             u_max: vec![200.0; m],
             form,
+            measurement: Default::default(),
         };
         controllers.push((
             format!("LQG {form:?}"),

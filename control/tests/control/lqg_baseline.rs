@@ -32,6 +32,7 @@ fn settings(form: EstimateForm, u_max: f64) -> LqgSettings {
         measurement_noise: Mat::from_fn(1, 1, |_, _| 1e-6),
         u_max: vec![u_max; 2],
         form,
+        measurement: Default::default(),
     }
 }
 

@@ -45,6 +45,7 @@ fn online_calls_do_not_allocate() {
             measurement_noise: Mat::from_fn(1, 1, |_, _| 1e-6),
             u_max: vec![1.0; 2],
             form,
+            measurement: Default::default(),
         };
         let mut lqg = Lqg::new(&plant, &hd, &settings).unwrap();
         let mut u = [0.0; 2];
