@@ -32,6 +32,7 @@ enum Command {
     Tune(cmd::tune::Args),
     Report(cmd::report::Args),
     Simulate(cmd::simulate::Args),
+    Robustness(cmd::robustness::Args),
 }
 
 fn main() -> ExitCode {
@@ -51,6 +52,7 @@ fn main() -> ExitCode {
         Command::Tune(a) => cmd::tune::run(a),
         Command::Report(a) => cmd::report::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
+        Command::Robustness(a) => cmd::robustness::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

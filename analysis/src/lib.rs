@@ -8,6 +8,7 @@
 //! - [`experiments`]: the paper's scenarios and baselines on the virtual rig -> runs;
 //! - [`predict`]: the closed loop predicted from measured FRFs, and exactly on the truth model;
 //! - [`tune`]: the design searched from measured FRFs (`avc tune`);
+//! - [`robustness`]: the designs on the truth with shifted modes and scaled damping (`avc robustness`);
 //! - [`figures`]: paper-style figure primitives (PNG + SVG, embedded font);
 //! - [`report`]: the figures of a runs directory and of a RESULTS.json (`avc report`);
 //! - [`paper`]: the whole study of the paper in one call (`avc paper`).
@@ -19,6 +20,7 @@ pub mod paper;
 pub mod predict;
 pub mod report;
 pub mod rig;
+pub mod robustness;
 pub mod runs;
 pub mod signals;
 pub mod sim;

@@ -54,6 +54,11 @@ pub struct Manifest {
     /// Free-form provenance (seed, design file, rig settings...).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
+    /// Faults injected into every run, as `KIND@START+DURATION` (`avc simulate --fault`,
+    /// [`crate::sim::faults`]); a lab run may list the faults it knows of. `avc analyze`
+    /// reports their intervals and takes its time-domain metrics outside them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<String>,
 }
 
 /// Why a runs directory cannot be read or written.
@@ -197,7 +202,10 @@ pub fn read_runs(dir: &Path, format: Format, opts: &RecordOptions) -> Result<Run
         .iter()
         .map(|c| {
             let path = run_file(dir, c, format)?;
-            Ok((c.clone(), import::read_record(&path, format, opts)?))
+            Ok((
+                c.clone(),
+                import::read_record_with_gaps(&path, format, opts)?,
+            ))
         })
         .collect::<Result<Vec<_>, RunsError>>()?;
     check(&manifest, &runs, &mpath)?;
@@ -262,6 +270,7 @@ mod tests {
             modes_hz: vec![16.1],
             excitation_hz: Some([0.0, 500.0]),
             description: None,
+            faults: Vec::new(),
         };
         let set = RunSet {
             manifest: manifest.clone(),

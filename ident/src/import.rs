@@ -142,6 +142,20 @@ pub fn read_record(
     }
 }
 
+/// [`read_record`] for a record with gaps (a recorded lab run, a faulted simulation): `NaN`
+/// samples of a CSV record are missing ones ([`record::read_record_with_gaps`]); UFF and MAT
+/// records must be complete.
+pub fn read_record_with_gaps(
+    path: &Path,
+    format: Format,
+    opts: &RecordOptions,
+) -> Result<TimeRecord, ImportError> {
+    match resolve(path, format)? {
+        Format::Csv => Ok(record::read_record_with_gaps(path)?),
+        _ => read_record(path, format, opts),
+    }
+}
+
 /// Read whatever the file holds: an FRF (CSV with `freq_hz`, UFF with FRF records) or a time
 /// record (CSV with `time_s`/`k`, UFF time responses, MAT).
 pub fn read_data(path: &Path, format: Format, opts: &RecordOptions) -> Result<Data, ImportError> {

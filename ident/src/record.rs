@@ -12,7 +12,9 @@
 //!   `# fs_hz=...` comment; the start time is `k_first / fs`.
 //!
 //! The remaining columns are channels, named with letters, digits, `_` and `-`. Every sample must
-//! be finite. [`record_to_csv`] writes `# fs_hz=`, the `time_s` column `t0 + i / fs` and the
+//! be finite, except in a record *with gaps* ([`TimeRecord::with_gaps`], [`parse_record_with_gaps`]:
+//! a recorded lab run or a faulted simulation), where `NaN` marks a missing sample (a sensor
+//! dropout, telemetry not available); infinite samples are refused there too. [`record_to_csv`] writes `# fs_hz=`, the `time_s` column `t0 + i / fs` and the
 //! channels, each value as the shortest round-trip decimal: reading the file back gives the same
 //! record, and the same record always gives the same bytes.
 
@@ -77,6 +79,27 @@ impl TimeRecord {
         names: Vec<String>,
         data: Vec<Vec<f64>>,
     ) -> Result<TimeRecord, RecordError> {
+        Self::checked(fs_hz, t0_s, names, data, false)
+    }
+
+    /// [`TimeRecord::new`] for a record with gaps: `NaN` samples are missing ones and
+    /// allowed, infinite samples are refused.
+    pub fn with_gaps(
+        fs_hz: f64,
+        t0_s: f64,
+        names: Vec<String>,
+        data: Vec<Vec<f64>>,
+    ) -> Result<TimeRecord, RecordError> {
+        Self::checked(fs_hz, t0_s, names, data, true)
+    }
+
+    fn checked(
+        fs_hz: f64,
+        t0_s: f64,
+        names: Vec<String>,
+        data: Vec<Vec<f64>>,
+        gaps: bool,
+    ) -> Result<TimeRecord, RecordError> {
         if !(fs_hz.is_finite() && fs_hz > 0.0) {
             return Err(RecordError::BadSampleRate(fs_hz));
         }
@@ -104,7 +127,10 @@ impl TimeRecord {
                     expected: n,
                 });
             }
-            if let Some(index) = x.iter().position(|v| !v.is_finite()) {
+            if let Some(index) = x
+                .iter()
+                .position(|v| !(v.is_finite() || gaps && v.is_nan()))
+            {
                 return Err(RecordError::NonFinite {
                     channel: name.clone(),
                     index,
@@ -212,8 +238,27 @@ pub fn read_record(path: &Path) -> Result<TimeRecord, RecordFileError> {
     parse_record(&text, path)
 }
 
+/// Read a time-record CSV file with gaps (`NaN` samples allowed, [`TimeRecord::with_gaps`]).
+pub fn read_record_with_gaps(path: &Path) -> Result<TimeRecord, RecordFileError> {
+    let text = std::fs::read_to_string(path).map_err(|source| RecordFileError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_record_with_gaps(&text, path)
+}
+
 /// Parse time-record CSV text; `path` is used in error messages only.
 pub fn parse_record(text: &str, path: &Path) -> Result<TimeRecord, RecordFileError> {
+    parse(text, path, false)
+}
+
+/// [`parse_record`] for a record with gaps (`NaN` samples allowed; the time column must still
+/// be complete).
+pub fn parse_record_with_gaps(text: &str, path: &Path) -> Result<TimeRecord, RecordFileError> {
+    parse(text, path, true)
+}
+
+fn parse(text: &str, path: &Path, gaps: bool) -> Result<TimeRecord, RecordFileError> {
     let mut t = Table::parse(text).map_err(|source| RecordFileError::Syntax {
         path: path.to_path_buf(),
         source,
@@ -244,7 +289,11 @@ pub fn parse_record(text: &str, path: &Path) -> Result<TimeRecord, RecordFileErr
     }
     // Non-finite samples: name the line and column before anything else looks at the values.
     for (c, col) in t.columns.iter().enumerate() {
-        if let Some(i) = col.iter().position(|v| !v.is_finite()) {
+        let missing_ok = gaps && c > 0;
+        if let Some(i) = col
+            .iter()
+            .position(|v| !(v.is_finite() || missing_ok && v.is_nan()))
+        {
             return Err(RecordFileError::NonFinite {
                 path: path.to_path_buf(),
                 line: t.row_lines[i],
@@ -317,7 +366,7 @@ pub fn parse_record(text: &str, path: &Path) -> Result<TimeRecord, RecordFileErr
     };
     let names = t.header.split_off(1);
     let data = t.columns.split_off(1);
-    TimeRecord::new(fs_hz, t0_s, names, data).map_err(|source| RecordFileError::Record {
+    TimeRecord::checked(fs_hz, t0_s, names, data, gaps).map_err(|source| RecordFileError::Record {
         path: path.to_path_buf(),
         source,
     })

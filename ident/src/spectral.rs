@@ -55,6 +55,8 @@ pub enum SpectralError {
     RecordTooShort { len: usize, nperseg: usize },
     #[error("at least one channel is needed")]
     NoChannels,
+    #[error("every one of the {segments} segments holds a missing (NaN) sample: no complete segment to average")]
+    NoCompleteSegment { segments: usize },
     #[error("channel {index} has {len} samples, channel 0 has {expected}")]
     LengthMismatch {
         index: usize,
@@ -232,7 +234,9 @@ impl Welch {
     }
 
     /// The one-sided cross-spectral matrix of all `channels` (equal lengths): every
-    /// `P_ab = csd(channels[a], channels[b])` of the module conventions.
+    /// `P_ab = csd(channels[a], channels[b])` of the module conventions. A segment in which any
+    /// channel has a non-finite sample (a missing one, `NaN`, in a record with gaps) is left
+    /// out of the average ([`CrossSpectra::dropped`] counts them); none left is an error.
     pub fn cross_spectra(&mut self, channels: &[&[f64]]) -> Result<CrossSpectra, SpectralError> {
         let n = channels.len();
         if n == 0 {
@@ -251,8 +255,16 @@ impl Welch {
         let step = self.nperseg - self.noverlap;
         self.spectra.resize_with(n, || vec![Complex64::ZERO; nf]);
         let mut acc = vec![Complex64::ZERO; n * (n + 1) / 2 * nf];
+        let mut dropped = 0;
         for s in 0..nseg {
             let start = s * step;
+            let complete = channels
+                .iter()
+                .all(|x| x[start..start + self.nperseg].iter().all(|v| v.is_finite()));
+            if !complete {
+                dropped += 1;
+                continue;
+            }
             for (c, x) in channels.iter().enumerate() {
                 self.segment_spectrum(&x[start..start + self.nperseg], c);
             }
@@ -267,8 +279,11 @@ impl Welch {
                 }
             }
         }
+        if dropped == nseg {
+            return Err(SpectralError::NoCompleteSegment { segments: nseg });
+        }
         // Density scaling, mean over segments, one-sided doubling (not DC, not Nyquist).
-        let c = self.scale / nseg as f64;
+        let c = self.scale / (nseg - dropped) as f64;
         let last_doubled = if self.nperseg % 2 == 0 { nf - 1 } else { nf };
         for block in acc.chunks_exact_mut(nf) {
             for (k, p) in block.iter_mut().enumerate() {
@@ -283,7 +298,8 @@ impl Welch {
             freqs_hz: (0..nf).map(|k| k as f64 * self.df_hz()).collect(),
             nchannels: n,
             data: acc,
-            averages: nseg,
+            averages: nseg - dropped,
+            dropped,
         })
     }
 
@@ -324,6 +340,7 @@ pub struct CrossSpectra {
     /// Pair-major: pair (a, b), a <= b, then frequency.
     data: Vec<Complex64>,
     averages: usize,
+    dropped: usize,
 }
 
 impl CrossSpectra {
@@ -334,6 +351,10 @@ impl CrossSpectra {
     /// Number of averaged segments.
     pub fn averages(&self) -> usize {
         self.averages
+    }
+    /// Number of segments left out for a missing sample.
+    pub fn dropped(&self) -> usize {
+        self.dropped
     }
     /// Number of channels.
     pub fn nchannels(&self) -> usize {
@@ -390,6 +411,7 @@ impl CrossSpectra {
             nchannels: self.nchannels,
             data,
             averages: self.averages,
+            dropped: self.dropped,
         })
     }
 
@@ -613,6 +635,8 @@ pub struct FrfEstimate {
     pub multiple_coherence: Vec<Vec<f64>>,
     /// Number of averaged segments.
     pub averages: usize,
+    /// Segments left out because they hold a missing (`NaN`) sample ([`Welch::cross_spectra`]).
+    pub dropped_segments: usize,
     /// Overlap in samples.
     pub noverlap: usize,
     /// Resolution in Hz.
@@ -672,6 +696,7 @@ pub fn estimate_frf(
         frf,
         multiple_coherence,
         averages: cs.averages(),
+        dropped_segments: cs.dropped(),
         noverlap: welch.noverlap(),
         df_hz: welch.df_hz(),
         independent_averages,

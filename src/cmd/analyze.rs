@@ -13,6 +13,11 @@ use std::path::PathBuf;
 /// (the manifest's `excitation_hz`; without it, modes with open-loop coherence >= 0.25; `-`
 /// and null elsewhere).
 ///
+/// Imperfect runs (a recorded lab run with gaps, `avc simulate --fault`): `NaN` samples in a CSV
+/// run are missing ones; the manifest's `faults` are reported with their intervals, the
+/// time-domain numbers are taken outside them and without the missing samples, and the Welch
+/// segments holding a missing sample are left out of the FRFs (the counts are printed).
+///
 /// Example: `avc analyze runs/random -o results/random.json --nperseg 16384`
 #[derive(clap::Args)]
 pub struct Args {
@@ -81,6 +86,22 @@ fn print_table(r: &Results) {
             " (no excitation band in the manifest: modes judged by open-loop coherence)"
         }
     );
+    for f in &r.faults {
+        println!(
+            "fault {}: {} s .. {} s (left out of the time-domain numbers)",
+            f.fault, f.start_s, f.end_s
+        );
+    }
+    for run in r
+        .runs
+        .iter()
+        .filter(|run| run.excluded_samples > 0 || run.dropped_segments > 0)
+    {
+        println!(
+            "{}: {} samples left out of the time-domain numbers, {} Welch segments with a missing sample dropped",
+            run.controller, run.excluded_samples, run.dropped_segments
+        );
+    }
     println!(
         "{:<12} {:>11} {:>9} {:>9} {:>9} {:>9} {:>6}  attenuation per mode (dB)",
         "controller", "rms", "rms/open", "band/open", "sat [s]", "violat.", "coh"

@@ -13,6 +13,7 @@ pub mod paper;
 pub mod predict;
 pub mod report;
 pub mod rig;
+pub mod robustness;
 pub mod simulate;
 pub mod tune;
 

@@ -2,10 +2,11 @@
 
 use super::CmdResult;
 use avc_analysis::experiments::{
-    run_scenario_for, BaselineSettings, ControllerKind, ExperimentContext, Scenario,
+    run_scenario_with_faults, BaselineSettings, ControllerKind, ExperimentContext, Scenario,
 };
 use avc_analysis::rig::config::RigConfig;
 use avc_analysis::runs::write_runs;
+use avc_analysis::sim::Fault;
 use avc_control::design_file::read_design;
 use avc_ident::fsio::ensure_not_input;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -19,8 +20,16 @@ use std::path::{Path, PathBuf};
 /// chirp, 10 s, past the 200 V limit). The PID is tuned on the pulse test and the LQG weight
 /// matched to the MPC's time in saturation, both printed.
 ///
+/// Faults (`--fault KIND@START+DURATION`, seconds, repeatable): `ldv-dropout` (NaN samples),
+/// `ldv-stuck` (the last value held), `ldv-clip` (the sensor's range exceeded), `piezo1-open`
+/// (that actuator delivers 0 V), `plant-shift:PCT` (the truth's modal frequencies shifted by
+/// PCT %); the channel is any measured output or actuator of the rig. The manifest lists them.
+///
 /// Example: `avc simulate --design design.json --scenario random --controllers
 /// open,mpc,mpc-drc,pid,lqg -o runs/random`
+///
+/// Example: `avc simulate --design design.json --scenario random --fault ldv-dropout@5+0.05
+/// --fault piezo1-open@10+5 -o runs/faulted`
 #[derive(clap::Args)]
 pub struct Args {
     /// Design JSON written by `avc design`.
@@ -44,6 +53,9 @@ pub struct Args {
     /// Run length in seconds instead of the scenario's (for previews).
     #[arg(long)]
     duration: Option<f64>,
+    /// A fault injected into every run, `KIND@START+DURATION` (repeatable; see above).
+    #[arg(long = "fault")]
+    faults: Vec<String>,
     /// Output runs directory.
     #[arg(short, long)]
     out: PathBuf,
@@ -60,6 +72,11 @@ pub fn run(a: Args) -> CmdResult {
         Some(p) => RigConfig::read(p)?,
         None => RigConfig::default(),
     };
+    let faults = a
+        .faults
+        .iter()
+        .map(|f| f.parse::<Fault>())
+        .collect::<Result<Vec<_>, _>>()?;
     let design = read_design(&a.design)?;
     let mut inputs: Vec<&Path> = vec![a.design.as_path()];
     if let Some(r) = &a.rig {
@@ -71,6 +88,8 @@ pub fn run(a: Args) -> CmdResult {
         ensure_not_input(&a.out.join(name), &inputs)?;
     }
     let ctx = ExperimentContext::new(&rig, &design, &BaselineSettings::default())?;
+    // the channels and the sensor range are the rig's: check the faults before any tuning
+    avc_analysis::experiments::fault_plan(&ctx, &faults)?;
     println!(
         "{}: shaker amplitude {:.4e} N, commands x{} to actuator volts, limit {} V",
         scenario,
@@ -113,9 +132,14 @@ pub fn run(a: Args) -> CmdResult {
             .progress_chars("=> "),
     );
     bar.set_message(format!("simulating {}", scenario));
-    let set = run_scenario_for(&ctx, scenario, a.duration, &controllers, &mut |done, _| {
-        bar.set_position(done as u64)
-    })?;
+    let set = run_scenario_with_faults(
+        &ctx,
+        scenario,
+        a.duration,
+        &controllers,
+        &faults,
+        &mut |done, _| bar.set_position(done as u64),
+    )?;
     bar.finish_and_clear();
     write_runs(&set, &a.out)?;
     println!(

@@ -82,6 +82,7 @@ fn attenuation_rms_ratio_and_saturation() {
             modes_hz: vec![MODE_HZ],
             excitation_hz: None,
             description: None,
+            faults: Vec::new(),
         },
         runs: vec![
             ("open".into(), record(&d, open, vec![0.0; n])),

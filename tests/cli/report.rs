@@ -62,6 +62,7 @@ fn runs_dir(name: &str) -> PathBuf {
             modes_hz: vec![MODE_HZ],
             excitation_hz: None,
             description: None,
+            faults: Vec::new(),
         },
         runs: vec![
             ("open".into(), rec(open, vec![0.0; n], vec![0.0; n])),

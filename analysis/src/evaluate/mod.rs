@@ -22,6 +22,7 @@
 mod bands;
 mod coherence;
 mod error;
+mod gaps;
 mod metrics;
 mod modes;
 mod results;
@@ -37,6 +38,7 @@ pub use coherence::{
     AWAY_LEVEL_DB, AWAY_WINDOW, AWAY_WINDOW_MIN_HZ, COHERENCE_REQUIRED,
 };
 pub use error::EvalError;
+pub use gaps::{fault_intervals, judged, outside_faults, FaultInterval};
 pub use metrics::{rms, saturation, stats, Saturation, Stats, SAT_TOL};
 pub use modes::{
     attenuation_per_mode, judge_modes, mode_basins, mode_excited, ModeAttenuation, ModeResult,

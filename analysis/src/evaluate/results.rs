@@ -1,6 +1,7 @@
 //! The evaluation of a run set as `avc analyze` writes it (RESULTS.json).
 
 use super::coherence::{AwayCoherence, CoherenceSummary};
+use super::gaps::FaultInterval;
 use super::metrics::{Saturation, Stats};
 use super::modes::ModeResult;
 use avc_ident::fsio::{write_atomic, WriteError};
@@ -50,6 +51,17 @@ pub struct RunResult {
     pub coherence_away: Vec<AwayCoherence>,
     /// `None` for the open run and when the set has no open run.
     pub versus_open: Option<VersusOpen>,
+    /// Samples the time-domain numbers left out: inside a fault interval or missing (`NaN`) in
+    /// the output ([`super::gaps`]).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub excluded_samples: usize,
+    /// Welch segments of the closed-loop FRF left out for a missing sample.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub dropped_segments: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// The evaluation of a whole run set, deterministic (no timings, manifest order).
@@ -74,6 +86,9 @@ pub struct Results {
     pub excitation_hz: Option<[f64; 2]>,
     /// The band of the RMS ratio and the amplifying bands ([`judged_band`]), Hz.
     pub judged_band_hz: (f64, f64),
+    /// The manifest's fault intervals (none: the key is left out).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultInterval>,
     pub runs: Vec<RunResult>,
 }
 

@@ -4,6 +4,7 @@
 use super::bands::{amplification_bands, band_rms_ratio, judged_band};
 use super::coherence::{coherence_away, coherence_summary};
 use super::error::EvalError;
+use super::gaps::{fault_intervals, judged, outside_faults};
 use super::metrics::{rms, saturation, stats};
 use super::modes::judge_modes;
 use super::results::{
@@ -34,7 +35,9 @@ pub fn evaluate_runs(set: &RunSet, settings: &AnalyzeSettings) -> Result<Results
 /// Evaluate every run of `set` (paper Section 4): output RMS, actuator saturation, observer error,
 /// closed-loop FRF disturbance -> output with coherence and, against the `open` run when the set
 /// has one, the RMS ratio, the attenuation per excited mode, the band RMS ratio and the amplifying
-/// bands within the excitation band (module docs).
+/// bands within the excitation band (module docs). The time-domain numbers leave out the
+/// manifest's fault intervals and the missing samples, the FRFs the segments holding one
+/// ([`super::gaps`]); each run reports how many samples and segments that left out.
 pub fn evaluate(set: &RunSet, settings: &AnalyzeSettings) -> Result<Evaluation, EvalError> {
     let m = &set.manifest;
     let (first, shortest) = match (
@@ -49,12 +52,22 @@ pub fn evaluate(set: &RunSet, settings: &AnalyzeSettings) -> Result<Evaluation, 
     let nperseg = config.nperseg;
     let closed = closed_loop_frfs(set, &config)?;
     let frfs: Vec<&FrfEstimate> = closed.iter().map(|(_, e)| e).collect();
+    let faults = fault_intervals(m)?;
+    let keep: Vec<Vec<bool>> = set
+        .runs
+        .iter()
+        .map(|(_, rec)| outside_faults(rec, &faults))
+        .collect();
+    let output_of = |(c, rec): &(String, TimeRecord), keep: &[bool]| {
+        Ok::<_, EvalError>(judged(channel_of(rec, c, &m.output)?, keep))
+    };
     let open = set
         .runs
         .iter()
         .zip(&frfs)
-        .find(|((c, _), _)| c == OPEN_LOOP)
-        .map(|((c, rec), est)| Ok::<_, EvalError>((rms(channel_of(rec, c, &m.output)?)?, &est.frf)))
+        .zip(&keep)
+        .find(|((run, _), _)| run.0 == OPEN_LOOP)
+        .map(|((run, est), keep)| Ok::<_, EvalError>((rms(&output_of(run, keep)?)?, &est.frf)))
         .transpose()?;
     let f = frfs[0].frf.freqs_hz();
     let band_hz = (f[0], f[f.len() - 1]);
@@ -63,22 +76,27 @@ pub fn evaluate(set: &RunSet, settings: &AnalyzeSettings) -> Result<Evaluation, 
         .runs
         .iter()
         .zip(&frfs)
-        .map(|((c, rec), est)| {
-            let output_rms = rms(channel_of(rec, c, &m.output)?)?;
+        .zip(&keep)
+        .map(|((run, est), keep)| {
+            let (c, rec) = run;
+            let output = output_of(run, keep)?;
+            let output_rms = rms(&output)?;
             let actuators = m
                 .actuators
                 .iter()
                 .map(|a| {
                     Ok(ActuatorUse {
                         actuator: a.clone(),
-                        saturation: saturation(channel_of(rec, c, a)?, m.u_max, fs)?,
+                        saturation: saturation(&judged(channel_of(rec, c, a)?, keep), m.u_max, fs)?,
                     })
                 })
                 .collect::<Result<Vec<_>, EvalError>>()?;
             let observer_error = rec
                 .channel(OBSERVER_ERROR_CHANNEL)
                 .ok()
-                .map(stats)
+                .map(|e| judged(e, keep))
+                .filter(|e| !e.is_empty())
+                .map(|e| stats(&e))
                 .transpose()?;
             let versus_open = match open {
                 Some((open_rms, open_frf)) if c != OPEN_LOOP => Some(VersusOpen {
@@ -126,6 +144,8 @@ pub fn evaluate(set: &RunSet, settings: &AnalyzeSettings) -> Result<Evaluation, 
                 coherence: coherence_summary(est)?,
                 coherence_away: coherence_away(est),
                 versus_open,
+                excluded_samples: rec.len() - output.len(),
+                dropped_segments: est.dropped_segments,
             })
         })
         .collect::<Result<Vec<_>, EvalError>>()?;
@@ -143,6 +163,7 @@ pub fn evaluate(set: &RunSet, settings: &AnalyzeSettings) -> Result<Evaluation, 
         band_hz,
         excitation_hz: m.excitation_hz,
         judged_band_hz,
+        faults,
         runs,
     };
     Ok(Evaluation {

@@ -19,19 +19,22 @@ use super::scenario::{
     SATURATION_OVERLOAD,
 };
 use crate::rig::config::RigConfig;
-use crate::rig::truth::{TruthModel, LDV, SHAKER};
+use crate::rig::truth::{ModalPerturbation, TruthModel, LDV, SHAKER};
 use crate::signals::SampleGrid;
 use crate::sim::{ClosedLoop, OpenLoop, Setup};
 use avc_control::controller::{Controller, Telemetry};
 use avc_control::design::RepetitiveDesign;
 use avc_control::lqg::{Lqg, LqgSettings};
+use avc_control::measurement::MeasurementCheck;
 use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions, SaturationHandling};
 use avc_ident::discretize::c2d_zoh_delayed;
 use avc_ident::lti::StateSpace;
 use faer::Mat;
 
 /// The shared set-up of the experiments (see the module documentation).
+#[derive(Clone)]
 pub struct Bench {
+    pub(crate) rig: RigConfig,
     pub(crate) design: RepetitiveDesign,
     /// Truth model ZOH-discretised at the design's period; patch inputs in actuator volts.
     pub(crate) plant: StateSpace,
@@ -198,16 +201,7 @@ impl Bench {
                 });
             }
         }
-        let patch_volts = actuator_volts(&truth.sys, gain)?;
-        let (input_delay, fraction) = split_delay(rig.delay.input_s + rig.delay.computation_s, ts);
-        let delayed: Vec<usize> = design
-            .plant
-            .sys
-            .inputs()
-            .iter()
-            .filter_map(|a| patch_volts.inputs().iter().position(|n| n == a))
-            .collect();
-        let plant = c2d_zoh_delayed(&patch_volts, ts, fraction, &delayed)?;
+        let (input_delay, plant) = simulated_plant(rig, design, &truth)?;
         let noise = &rig.noise;
         let on = if noise.enabled { 1.0 } else { 0.0 };
         let setup = Setup {
@@ -242,6 +236,7 @@ impl Bench {
         let saturation_force_n =
             SATURATION_OVERLOAD * cancelling_force(&plant, &setup.actuators, u_max, &band)?;
         Ok(Bench {
+            rig: rig.clone(),
             design: design.clone(),
             plant,
             setup,
@@ -249,6 +244,25 @@ impl Bench {
             modes_hz,
             cancelling_force_n,
             saturation_force_n,
+        })
+    }
+
+    /// The simulated plant of the rig with its modes perturbed ([`ModalPerturbation`]): the
+    /// same states, channels, units and delays as [`Bench::plant`].
+    pub fn perturbed_plant(
+        &self,
+        perturbation: ModalPerturbation,
+    ) -> Result<StateSpace, ExperimentError> {
+        let truth = TruthModel::perturbed(&self.rig, perturbation)?;
+        Ok(simulated_plant(&self.rig, &self.design, &truth)?.1)
+    }
+
+    /// This bench with the truth's modes perturbed ([`ModalPerturbation`]): the plant replaced,
+    /// everything else (wiring, units, amplitudes of the nominal rig) kept.
+    pub fn perturbed(&self, perturbation: ModalPerturbation) -> Result<Bench, ExperimentError> {
+        Ok(Bench {
+            plant: self.perturbed_plant(perturbation)?,
+            ..self.clone()
         })
     }
 
@@ -329,6 +343,7 @@ impl Bench {
         let opts = RuntimeOptions {
             drc,
             saturation: saturation.unwrap_or(defaults.saturation),
+            measurement: self.measurement_check(),
             ..defaults
         };
         Ok(self.scaled(Box::new(RepetitiveMpc::new(d, opts)?)))
@@ -351,8 +366,22 @@ impl Bench {
             measurement_noise: Mat::<f64>::identity(p, p) * faer::Scale(d.config.observer.rf),
             u_max: vec![self.setup.u_max / self.command_scale; m],
             form: Default::default(),
+            measurement: self.measurement_check(),
         };
         Ok(Lqg::new(sys, &d.plant.h, &settings)?)
+    }
+
+    /// The measurement check of every controller on this bench: the design's `[measurement]`
+    /// settings, the range the smaller of theirs and the rig's sensor range (the simulator
+    /// clips the measured output there).
+    pub fn measurement_check(&self) -> MeasurementCheck {
+        let mut check = self.design.config.measurement.clone();
+        let rig = Some(self.setup.output_range).filter(|r| r.is_finite());
+        check.range = match (check.range, rig) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        check
     }
 
     /// The closed loop on the truth model.
@@ -364,6 +393,30 @@ impl Bench {
     pub fn welch(&self) -> avc_ident::spectral::WelchConfig {
         paper_random_welch(self.fs_hz())
     }
+}
+
+/// The truth model `truth` of `rig` as the simulator runs it: patch inputs in actuator volts,
+/// ZOH at the design's period with the fraction of the input and computation delays on the
+/// actuator inputs; and the whole samples of that delay.
+fn simulated_plant(
+    rig: &RigConfig,
+    design: &RepetitiveDesign,
+    truth: &TruthModel,
+) -> Result<(usize, StateSpace), ExperimentError> {
+    let ts = design.config.ts;
+    let patch_volts = actuator_volts(&truth.sys, rig.amplifier.gain)?;
+    let (input_delay, fraction) = split_delay(rig.delay.input_s + rig.delay.computation_s, ts);
+    let delayed: Vec<usize> = design
+        .plant
+        .sys
+        .inputs()
+        .iter()
+        .filter_map(|a| patch_volts.inputs().iter().position(|n| n == a))
+        .collect();
+    Ok((
+        input_delay,
+        c2d_zoh_delayed(&patch_volts, ts, fraction, &delayed)?,
+    ))
 }
 
 /// `sys` with every input except the shaker rescaled from amplifier input to actuator volts

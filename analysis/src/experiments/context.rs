@@ -7,6 +7,7 @@ use super::error::ExperimentError;
 use super::scenario::ControllerKind;
 use super::tuning::{tune_lqg, tune_pid, LqgTuning, PidTuning};
 use crate::rig::config::RigConfig;
+use crate::rig::truth::ModalPerturbation;
 use avc_control::controller::Controller;
 use avc_control::design::RepetitiveDesign;
 use avc_control::mpc::controller::SaturationHandling;
@@ -54,6 +55,25 @@ impl ExperimentContext {
         })
     }
 
+    /// The experiments on the rig with its modes perturbed ([`ModalPerturbation`]: the
+    /// robustness scan, [`crate::robustness`]) with the baselines tuned here (tuned now if they
+    /// were not yet), unchanged: a controller does not know the plant moved.
+    pub fn perturbed(
+        &self,
+        perturbation: ModalPerturbation,
+    ) -> Result<ExperimentContext, ExperimentError> {
+        let baselines = BaselineSettings {
+            pid: Some(self.pid()?.settings.clone()),
+            lqg_output_weight: Some(self.lqg()?.output_weight),
+        };
+        Ok(ExperimentContext {
+            bench: self.bench.perturbed(perturbation)?,
+            baselines,
+            pid: OnceCell::new(),
+            lqg: OnceCell::new(),
+        })
+    }
+
     /// The bench the baselines are tuned on.
     pub fn bench(&self) -> &Bench {
         &self.bench
@@ -92,7 +112,14 @@ impl ExperimentContext {
             K::Mpc => b.mpc(false, None),
             K::MpcDrc => b.mpc(true, None),
             K::MpcPaper => b.mpc(false, Some(SaturationHandling::Paper)),
-            K::Pid => Ok(b.scaled(Box::new(Pid::new(self.pid()?.settings.clone())?))),
+            K::Pid => {
+                // whatever check fixed settings carry, the bench's (the rig's sensor range)
+                let settings = PidSettings {
+                    measurement: b.measurement_check(),
+                    ..self.pid()?.settings.clone()
+                };
+                Ok(b.scaled(Box::new(Pid::new(settings)?)))
+            }
             K::Lqg => Ok(b.scaled(Box::new(b.lqg_controller(self.lqg()?.output_weight)?))),
         }
     }

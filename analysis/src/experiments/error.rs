@@ -31,6 +31,9 @@ pub enum ExperimentError {
     /// The simulator refused the wiring or a run.
     #[error("simulation: {0}")]
     Sim(#[from] crate::sim::SimError),
+    /// A fault specification does not fit the bench.
+    #[error("{0}")]
+    Fault(#[from] crate::sim::FaultError),
     /// A scenario signal cannot be generated.
     #[error("signal: {0}")]
     Signal(#[from] crate::signals::SignalError),

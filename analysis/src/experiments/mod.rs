@@ -23,7 +23,10 @@ pub use context::{BaselineSettings, ExperimentContext};
 pub use error::ExperimentError;
 pub use scenario::{ControllerKind, Scenario, UnknownController, UnknownScenario};
 
+use crate::rig::truth::ModalPerturbation;
 use crate::runs::{Manifest, RunSet};
+use crate::sim::faults::{shifted_matrices, FaultError};
+use crate::sim::{Fault, FaultPlan};
 
 /// Simulate `scenario` on the rig's truth model for each controller of `kinds` (in that order)
 /// and collect the runs with their manifest (disturbance `shaker`, the design's output and
@@ -49,12 +52,48 @@ pub fn run_scenario_for(
     kinds: &[ControllerKind],
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<RunSet, ExperimentError> {
+    run_scenario_with_faults(ctx, scenario, duration_s, kinds, &[], progress)
+}
+
+/// The faults of `faults` checked against the bench's loop: channels from its wiring, the
+/// sensor range, a `plant-shift` as the truth with its modal frequencies shifted
+/// ([`crate::sim::faults`]).
+pub fn fault_plan(ctx: &Bench, faults: &[Fault]) -> Result<FaultPlan, ExperimentError> {
     let sim = ctx.closed_loop()?;
+    let mut shifted = |f: &Fault, percent: f64| -> Result<_, FaultError> {
+        let plant = ctx
+            .perturbed_plant(ModalPerturbation::frequency_shift(percent))
+            .map_err(|e| FaultError::ShiftedPlant {
+                spec: f.to_string(),
+                problem: e.to_string(),
+            })?;
+        shifted_matrices(&plant, ctx.setup(), sim.nstates(), f)
+    };
+    Ok(FaultPlan::new(
+        ctx.setup(),
+        ctx.design().config.ts,
+        faults,
+        &mut shifted,
+    )?)
+}
+
+/// [`run_scenario_for`] with `faults` injected in every run ([`crate::sim::faults`]); the
+/// manifest lists them.
+pub fn run_scenario_with_faults(
+    ctx: &ExperimentContext,
+    scenario: Scenario,
+    duration_s: Option<f64>,
+    kinds: &[ControllerKind],
+    faults: &[Fault],
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<RunSet, ExperimentError> {
+    let sim = ctx.closed_loop()?;
+    let plan = fault_plan(ctx, faults)?;
     let w = ctx.disturbance(scenario, duration_s)?;
     let mut runs = Vec::with_capacity(kinds.len());
     for (i, &kind) in kinds.iter().enumerate() {
         let mut controller = ctx.controller(kind)?;
-        let run = sim.run(controller.as_mut(), &[&w])?;
+        let run = sim.run_with_faults(controller.as_mut(), &[&w], &plan)?;
         let record = run.to_record().map_err(|source| ExperimentError::Record {
             controller: kind.name().to_string(),
             source,
@@ -103,6 +142,7 @@ pub fn run_scenario_for(
             modes_hz: ctx.modes_hz().to_vec(),
             excitation_hz: Some(scenario.band_hz(1.0 / ctx.design().config.ts).into()),
             description: Some(description),
+            faults: faults.iter().map(|f| f.to_string()).collect(),
         },
         runs,
     })

@@ -199,6 +199,7 @@ pub fn tune_pid(ctx: &Bench) -> Result<PidTuning, ExperimentError> {
             })
             .collect(),
         anti_windup: AntiWindup::Clamping,
+        measurement: ctx.measurement_check(),
     };
     let mut evaluations = 0usize;
     let mut cost = |x: &[f64]| -> Result<f64, ExperimentError> {

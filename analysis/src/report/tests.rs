@@ -32,6 +32,7 @@ fn simulated_scenarios_are_recognised_by_name_and_band() {
             modes_hz: vec![16.0],
             excitation_hz: band,
             description: None,
+            faults: Vec::new(),
         },
         runs: vec![("open".into(), rec.clone())],
     };

@@ -49,6 +49,9 @@ pub enum TruthError {
     Lti(#[from] LtiError),
     #[error("signal chain: {0}")]
     Chain(#[from] ConnectError),
+    /// A modal perturbation out of range (a factor not > 0, a damping ratio leaving (0, 1)).
+    #[error("modal perturbation `{field}` out of range ({value})")]
+    Perturbation { field: &'static str, value: f64 },
 }
 
 /// The truth model and what it was made of.
@@ -65,9 +68,56 @@ pub struct TruthModel {
     pub zeta: Vec<f64>,
 }
 
+/// A change of the structure's modes against the configuration: every natural frequency
+/// multiplied by `frequency_scale`, every damping ratio by `damping_scale` (temperature, added
+/// mass, ageing; the robustness scan and the `plant-shift` fault). Mode shapes, gains and the
+/// signal chain stay, so the perturbed model has the same states, in the same coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModalPerturbation {
+    /// Factor on every natural frequency (> 0).
+    pub frequency_scale: f64,
+    /// Factor on every damping ratio (> 0; the result must stay below 1).
+    pub damping_scale: f64,
+}
+
+impl ModalPerturbation {
+    /// No change.
+    pub const NONE: ModalPerturbation = ModalPerturbation {
+        frequency_scale: 1.0,
+        damping_scale: 1.0,
+    };
+
+    /// Frequencies shifted by `percent` %, damping unchanged.
+    pub fn frequency_shift(percent: f64) -> Self {
+        ModalPerturbation {
+            frequency_scale: 1.0 + percent / 100.0,
+            damping_scale: 1.0,
+        }
+    }
+}
+
 impl TruthModel {
     /// Build the model of a configuration (validated again here).
     pub fn new(config: &RigConfig) -> Result<Self, TruthError> {
+        Self::perturbed(config, ModalPerturbation::NONE)
+    }
+
+    /// The model of a configuration with its modes perturbed ([`ModalPerturbation`]; `zeta`
+    /// holds the perturbed damping ratios, `modes` the configuration's Ritz modes).
+    pub fn perturbed(
+        config: &RigConfig,
+        perturbation: ModalPerturbation,
+    ) -> Result<Self, TruthError> {
+        let ModalPerturbation {
+            frequency_scale,
+            damping_scale,
+        } = perturbation;
+        if !(frequency_scale.is_finite() && frequency_scale > 0.0) {
+            return Err(TruthError::Perturbation {
+                field: "frequency_scale",
+                value: frequency_scale,
+            });
+        }
         config
             .validate()
             .map_err(|(field, problem)| TruthError::Config { field, problem })?;
@@ -110,8 +160,18 @@ impl TruthModel {
                     .get(k)
                     .copied()
                     .unwrap_or(config.modes.damping_rest)
+                    * damping_scale
             })
             .collect();
+        if let Some(&z) = zeta
+            .iter()
+            .find(|z| !(z.is_finite() && **z > 0.0 && **z < 1.0))
+        {
+            return Err(TruthError::Perturbation {
+                field: "damping_scale",
+                value: z,
+            });
+        }
 
         // generalised forces, nm x ninputs
         let ni = patches.len() + 1;
@@ -134,7 +194,7 @@ impl TruthModel {
         let mut c = Mat::<f64>::zeros(3, n);
         let mut d = Mat::<f64>::zeros(3, ni);
         for k in 0..nm {
-            let (w, z) = (modes.omega()[k], zeta[k]);
+            let (w, z) = (frequency_scale * modes.omega()[k], zeta[k]);
             let (iq, iv) = (2 * k, 2 * k + 1);
             a[(iq, iv)] = 1.0;
             a[(iv, iq)] = -w * w;

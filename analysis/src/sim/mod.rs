@@ -21,6 +21,15 @@
 //! seed give the same [`Run`] bit for bit.
 //!
 //! The step loop does not allocate: every workspace and output buffer is sized before it starts.
+//!
+//! Faults ([`faults`], [`ClosedLoop::run_with_faults`]): during a fault's interval a sensor
+//! fault replaces the sample of step 1 after its noise and clip (so the controller and the
+//! recording see it), an open actuator line delivers `v_j = 0` to the plant in steps 3-4 (the
+//! amplifier's own state keeps slewing), a plant shift replaces the plant's matrices.
+
+pub mod faults;
+
+pub use faults::{Fault, FaultError, FaultKind, FaultPlan};
 
 use crate::runs::{command_channel, DISTURBANCE_ESTIMATE_CHANNEL, OBSERVER_ERROR_CHANNEL};
 use avc_control::controller::{Controller, Telemetry};
@@ -174,7 +183,9 @@ impl Run {
 
     /// The run as a time record (`fs = 1 / ts`, start 0 s) with every channel in recording
     /// order, except the telemetry channels the controller never reported (all NaN, e.g. the
-    /// open loop's observer error). Any other non-finite sample (a diverged run) is an error.
+    /// open loop's observer error). `NaN` elsewhere is a missing sample (a sensor dropout,
+    /// telemetry of a rejected sample: a record with gaps, [`TimeRecord::with_gaps`]); an
+    /// infinite sample (a diverged run) is an error.
     pub fn to_record(&self) -> Result<TimeRecord, RecordError> {
         let kept: Vec<&Channel> = self
             .channels
@@ -184,7 +195,7 @@ impl Run {
                 !(telemetry && c.data.iter().all(|v| v.is_nan()))
             })
             .collect();
-        TimeRecord::new(
+        TimeRecord::with_gaps(
             1.0 / self.ts,
             0.0,
             kept.iter().map(|c| c.name.clone()).collect(),
@@ -246,18 +257,42 @@ fn add_mul(out: &mut [f64], m: &[f64], v: &[f64]) {
     }
 }
 
-/// The plant and its wiring, ready to run closed loops.
+/// A plant's matrices as the loop uses them: dense row-major blocks of the wired channels.
 #[derive(Clone, Debug)]
-pub struct ClosedLoop {
-    setup: Setup,
-    ts: f64,
-    nstates: usize,
+pub struct PlantMatrices {
     a: Vec<f64>,
     bu: Vec<f64>,
     bw: Vec<f64>,
     c: Vec<f64>,
     du: Vec<f64>,
     dw: Vec<f64>,
+}
+
+impl PlantMatrices {
+    /// The blocks of `plant` for the actuators, disturbances and measured outputs of `setup`.
+    pub fn new(plant: &StateSpace, setup: &Setup) -> Result<Self, SimError> {
+        let act = index_of("input", plant.inputs(), &setup.actuators)?;
+        let dist = index_of("input", plant.inputs(), &setup.disturbances)?;
+        let meas = index_of("output", plant.outputs(), &setup.measured)?;
+        let states: Vec<usize> = (0..plant.nstates()).collect();
+        Ok(PlantMatrices {
+            a: block(plant.a(), &states, &states),
+            bu: block(plant.b(), &states, &act),
+            bw: block(plant.b(), &states, &dist),
+            c: block(plant.c(), &meas, &states),
+            du: block(plant.d(), &meas, &act),
+            dw: block(plant.d(), &meas, &dist),
+        })
+    }
+}
+
+/// The plant and its wiring, ready to run closed loops.
+#[derive(Clone, Debug)]
+pub struct ClosedLoop {
+    setup: Setup,
+    ts: f64,
+    nstates: usize,
+    plant: PlantMatrices,
 }
 
 fn index_of(
@@ -289,9 +324,7 @@ impl ClosedLoop {
         if setup.disturbances.is_empty() {
             return Err(SimError::NoDisturbance);
         }
-        let act = index_of("input", plant.inputs(), &setup.actuators)?;
-        let dist = index_of("input", plant.inputs(), &setup.disturbances)?;
-        let meas = index_of("output", plant.outputs(), &setup.measured)?;
+        let matrices = PlantMatrices::new(plant, &setup)?;
         let assigned: Vec<&String> = setup.actuators.iter().chain(&setup.disturbances).collect();
         for (i, name) in assigned.iter().enumerate() {
             if assigned[..i].contains(name) {
@@ -336,18 +369,17 @@ impl ClosedLoop {
                 return Err(SimError::DuplicateChannel(name.clone()));
             }
         }
-        let states: Vec<usize> = (0..plant.nstates()).collect();
         Ok(Self {
             ts,
             nstates: plant.nstates(),
-            a: block(plant.a(), &states, &states),
-            bu: block(plant.b(), &states, &act),
-            bw: block(plant.b(), &states, &dist),
-            c: block(plant.c(), &meas, &states),
-            du: block(plant.d(), &meas, &act),
-            dw: block(plant.d(), &meas, &dist),
+            plant: matrices,
             setup,
         })
+    }
+
+    /// Number of plant states.
+    pub fn nstates(&self) -> usize {
+        self.nstates
     }
 
     /// The wiring this loop was built with.
@@ -420,6 +452,16 @@ impl ClosedLoop {
         controller: &mut dyn Controller,
         disturbance: &[&[f64]],
     ) -> Result<Run, SimError> {
+        self.run_with_faults(controller, disturbance, &FaultPlan::none())
+    }
+
+    /// [`ClosedLoop::run`] with the faults of `plan` injected (module documentation).
+    pub fn run_with_faults(
+        &self,
+        controller: &mut dyn Controller,
+        disturbance: &[&[f64]],
+        plan: &FaultPlan,
+    ) -> Result<Run, SimError> {
         let steps = self.check(controller, disturbance)?;
         let s = &self.setup;
         let (n, mu, mw, p) = (
@@ -437,7 +479,9 @@ impl ClosedLoop {
         let mut y = vec![0.0; p];
         let mut y_line = vec![0.0; p * (dy + 1)]; // ring of measured outputs
         let mut u_line = vec![0.0; mu * (du + 1)]; // ring of commands
-        let mut v = vec![0.0; mu]; // applied voltage, held until the next step
+        let mut amp = vec![0.0f64; mu]; // amplifier output, held until the next step
+        let mut v = vec![0.0; mu]; // voltage delivered to the actuators
+        let mut held = vec![0.0; p]; // the last sample delivered, for a stuck sensor
         let mut rng_sensor = ChaCha8Rng::seed_from_u64(s.seed);
         rng_sensor.set_stream(1);
         let mut rng_input = ChaCha8Rng::seed_from_u64(s.seed);
@@ -456,11 +500,17 @@ impl ClosedLoop {
             for (wj, sig) in w.iter_mut().zip(disturbance) {
                 *wj = sig[k];
             }
+            let mut pm = &self.plant;
+            for f in plan.faults.iter().filter(|f| f.active(k)) {
+                if let faults::Target::Plant(shifted) = &f.target {
+                    pm = shifted;
+                }
+            }
             // 1. measurement, with the previously applied voltage on the feedthrough
             y.fill(0.0);
-            add_mul(&mut y, &self.c, &x);
-            add_mul(&mut y, &self.du, &v);
-            add_mul(&mut y, &self.dw, &w);
+            add_mul(&mut y, &pm.c, &x);
+            add_mul(&mut y, &pm.du, &v);
+            add_mul(&mut y, &pm.dw, &w);
             if s.sensor_noise_rms > 0.0 {
                 for yi in y.iter_mut() {
                     *yi += s.sensor_noise_rms * rng_sensor.sample::<f64, _>(StandardNormal);
@@ -469,6 +519,16 @@ impl ClosedLoop {
             for yi in y.iter_mut() {
                 *yi = yi.clamp(-s.output_range, s.output_range);
             }
+            for f in plan.faults.iter().filter(|f| f.active(k)) {
+                if let faults::Target::Sensor { index, kind } = f.target {
+                    y[index] = match kind {
+                        FaultKind::Dropout => f64::NAN,
+                        FaultKind::Stuck => held[index],
+                        _ => s.output_range.copysign(y[index]),
+                    };
+                }
+            }
+            held.copy_from_slice(&y);
             // 2. the controller sees y(k - d_y): the ring's oldest slot (zeros before the start)
             let slot_y = k % (dy + 1);
             y_line[slot_y * p..(slot_y + 1) * p].copy_from_slice(&y);
@@ -487,7 +547,7 @@ impl ClosedLoop {
             }
             // 3. amplifier: the command u(k - d_u) (the ring's oldest slot), input noise, limit
             let seen_u = (k + 1) % (du + 1);
-            for (j, vj) in v.iter_mut().enumerate() {
+            for (j, aj) in amp.iter_mut().enumerate() {
                 let cmd = u_line[seen_u * mu + j];
                 let noise = if s.input_noise_rms > 0.0 {
                     s.input_noise_rms * rng_input.sample::<f64, _>(StandardNormal)
@@ -495,17 +555,23 @@ impl ClosedLoop {
                     0.0
                 };
                 let limited = (cmd + noise).clamp(-s.u_max, s.u_max);
-                *vj = if s.slew_per_step.is_finite() && vj.is_finite() {
-                    limited.clamp(*vj - s.slew_per_step, *vj + s.slew_per_step)
+                *aj = if s.slew_per_step.is_finite() && aj.is_finite() {
+                    limited.clamp(*aj - s.slew_per_step, *aj + s.slew_per_step)
                 } else {
                     limited
                 };
             }
+            v.copy_from_slice(&amp);
+            for f in plan.faults.iter().filter(|f| f.active(k)) {
+                if let faults::Target::Actuator { index } = f.target {
+                    v[index] = 0.0;
+                }
+            }
             // 4. state update
             x_next.fill(0.0);
-            add_mul(&mut x_next, &self.a, &x);
-            add_mul(&mut x_next, &self.bu, &v);
-            add_mul(&mut x_next, &self.bw, &w);
+            add_mul(&mut x_next, &pm.a, &x);
+            add_mul(&mut x_next, &pm.bu, &v);
+            add_mul(&mut x_next, &pm.bw, &w);
             std::mem::swap(&mut x, &mut x_next);
 
             for (rec, wj) in rec_w.iter_mut().zip(&w) {

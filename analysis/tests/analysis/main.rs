@@ -8,6 +8,7 @@ mod common;
 mod contract;
 mod drc;
 mod experiments;
+mod faults;
 mod figures;
 mod overload;
 mod predict;
