@@ -39,9 +39,9 @@ pub struct MeasurementCheck {
     /// Default 20 (10 ms at 2 kHz: white sensor noise never repeats a sample).
     pub frozen_samples: usize,
     /// Innovation test in standard deviations of the observer's steady innovation covariance
-    /// (0: no innovation test). Default 50: on the rig the design model's own
-    /// innovation stays below 10 sigma (model error, not noise, dominates it), a spike or a
-    /// decoder jump is many hundreds.
+    /// (0: no innovation test). Default 50: generous, because model error, not noise,
+    /// dominates the innovation on a real structure; on the virtual rig it rejects none of the
+    /// MPC's samples in the pulse, random and overload scenarios.
     pub innovation_sigmas: f64,
     /// Longest gap (s) through which the controller continues on its open-loop prediction at
     /// full command. Default 0.1 s (1.6 periods of the rig's first mode).

@@ -113,3 +113,117 @@ fn short_run_and_errors() {
     one_line_error(&o, "bad.json");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// Issue 17: `--fault` injects faults and the manifest lists them; the faulted runs (a laser
+/// dropout in the output, NaN in the observer telemetry where the MPC rejected samples) go
+/// through `avc analyze` and `avc report`, also as a recorded lab run whose manifest does not
+/// know the faults; bad specifications are one-line errors.
+#[test]
+fn faulted_runs_are_analyzed_and_reported() {
+    let d = dir("faults");
+    let design = design(&d);
+    let runs = d.join("runs");
+    let simulate = |extra: &[&str]| {
+        let mut a = vec![
+            "simulate",
+            "--design",
+            design.to_str().unwrap(),
+            "--scenario",
+            "random",
+            "--controllers",
+            "open,mpc",
+            "--duration",
+            "6",
+            "-o",
+            runs.to_str().unwrap(),
+        ];
+        a.extend(extra);
+        avc(&a)
+    };
+    let o = simulate(&[
+        "--fault",
+        "ldv-dropout@2+0.05",
+        "--fault",
+        "piezo1-open@3+1",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let manifest = std::fs::read_to_string(runs.join("manifest.json")).unwrap();
+    assert!(manifest.contains("\"ldv-dropout@2+0.05\""), "{manifest}");
+    let mpc = std::fs::read_to_string(runs.join("mpc.csv")).unwrap();
+    assert!(mpc.contains("NaN"), "the dropout is recorded as NaN");
+
+    let results = d.join("results.json");
+    let analyze = || {
+        avc(&[
+            "analyze",
+            runs.to_str().unwrap(),
+            "-o",
+            results.to_str().unwrap(),
+        ])
+    };
+    let o = analyze();
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        text.contains("fault ldv-dropout@2+0.05: 2 s .. 2.05 s"),
+        "{text}"
+    );
+    assert!(
+        text.contains("Welch segments with a missing sample dropped"),
+        "{text}"
+    );
+    let r = avc_analysis::evaluate::read_results(&results).unwrap();
+    assert_eq!(r.faults.len(), 2);
+    assert!(r.runs.iter().all(|run| run.output_rms.is_finite()));
+    let figures = d.join("figures");
+    let o = avc(&[
+        "report",
+        runs.to_str().unwrap(),
+        "-o",
+        figures.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    // the same runs as a lab would record them: gaps, no fault list
+    let mut m: serde_json::Value = serde_json::from_str(&manifest).unwrap();
+    m.as_object_mut().unwrap().remove("faults");
+    std::fs::write(runs.join("manifest.json"), m.to_string()).unwrap();
+    let o = analyze();
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(text.contains("mpc: 100 samples left out"), "{text}");
+    let o = avc(&[
+        "report",
+        runs.to_str().unwrap(),
+        "-o",
+        figures.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = avc(&[
+        "report",
+        results.to_str().unwrap(),
+        "-o",
+        figures.join("numbers").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    for (spec, needle) in [
+        ("ldv-melt@1+1", "unknown kind `ldv-melt`"),
+        (
+            "ldv-dropout@1+-1",
+            "DURATION must be a number of seconds >= 0",
+        ),
+        ("ldv-dropout@1", "expected KIND@START+DURATION"),
+        (
+            "acc-dropout@1+1",
+            "the rig has no measured output `acc` (it has: ldv)",
+        ),
+        (
+            "piezo3-open@1+1",
+            "the rig has no actuator `piezo3` (it has: piezo1, piezo2)",
+        ),
+    ] {
+        one_line_error(&simulate(&["--fault", spec]), needle);
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}

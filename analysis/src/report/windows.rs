@@ -36,14 +36,22 @@ pub const RANDOM_WINDOW: (f64, f64) = (10.0, 11.0);
 /// scenario the paper figures' window (pulse [`PULSE_WINDOW`], saturation
 /// [`SATURATION_WINDOW`]), one second of the random test
 /// ([`RANDOM_WINDOW`]) and the whole chirp; the whole record for other runs.
+/// A window that starts after the shortest run ends (a short preview run) gives the whole
+/// record instead.
 pub fn default_window(set: &RunSet) -> Option<(f64, f64)> {
     use {PULSE_WINDOW, SATURATION_WINDOW};
-    match simulated_scenario(set)? {
-        Scenario::Pulse => Some(PULSE_WINDOW),
-        Scenario::Saturation => Some(SATURATION_WINDOW),
-        Scenario::Random => Some(RANDOM_WINDOW),
-        Scenario::Chirp => None,
-    }
+    let window = match simulated_scenario(set)? {
+        Scenario::Pulse => PULSE_WINDOW,
+        Scenario::Saturation => SATURATION_WINDOW,
+        Scenario::Random => RANDOM_WINDOW,
+        Scenario::Chirp => return None,
+    };
+    let end = set
+        .runs
+        .iter()
+        .map(|(_, r)| r.t0_s() + r.len() as f64 / r.fs_hz())
+        .fold(f64::INFINITY, f64::min);
+    (window.0 < end).then_some(window)
 }
 
 /// The zoom window of [`estimation_error_figure`] when none is given: four periods either side
