@@ -1,6 +1,8 @@
 //! Reading the design settings TOML of `avc design --config` ([`DesignConfig::read`]): the keys
 //! are those of the design JSON's `settings`, every one optional (the paper's defaults fill the
-//! rest), unknown keys refused. The one reader of that file: the CLI, the examples and the tests
+//! rest), unknown keys refused. `[measurement]` is the check of every measurement sample
+//! ([`crate::measurement::MeasurementCheck`]: `range` none, `frozen_samples = 20`,
+//! `innovation_sigmas = 50`, `short_gap = 0.1` s, `ramp = 0.1` s). The one reader of that file: the CLI, the examples and the tests
 //! that use `datasets/rig/design.toml` all go through it.
 
 use crate::design::DesignConfig;
@@ -85,6 +87,21 @@ mod tests {
         assert!(e.to_string().starts_with("c.toml:1:6: "), "{e}");
         let e = DesignConfig::read(Path::new("/nonexistent/c.toml")).unwrap_err();
         assert!(matches!(e, DesignConfigError::Read { .. }), "{e}");
+    }
+
+    #[test]
+    fn the_measurement_check_reads_with_its_defaults() {
+        let c = DesignConfig::from_toml(
+            "[measurement]\nrange = 0.2\nfrozen_samples = 0\n",
+            Path::new("c.toml"),
+        )
+        .unwrap();
+        let m = &c.measurement;
+        assert_eq!((m.range, m.frozen_samples), (Some(0.2), 0));
+        assert_eq!((m.innovation_sigmas, m.short_gap, m.ramp), (50.0, 0.1, 0.1));
+        assert_eq!(DesignConfig::default().measurement.range, None);
+        let e = DesignConfig::from_toml("[measurement]\nfrozen = 3\n", Path::new("c.toml"));
+        assert!(e.unwrap_err().to_string().contains("frozen"));
     }
 
     #[test]

@@ -204,13 +204,7 @@ impl Controller for Lqg {
     }
 
     fn step(&mut self, y: &[f64], u: &mut [f64]) {
-        let screened = self.guard.screen(y);
-        self.observer.measure(y);
-        let accepted = screened && self.guard.innovation_ok(self.observer.innovation());
-        if !accepted {
-            self.observer.discard_measurement();
-        }
-        let gain = self.guard.conclude(accepted);
+        let (_, gain) = self.guard.observe(y, &mut self.observer);
         let x = match self.form {
             EstimateForm::Current => self.observer.filtered(),
             EstimateForm::Predicted => self.observer.predicted(),
@@ -225,12 +219,7 @@ impl Controller for Lqg {
 
     fn telemetry(&self) -> Telemetry {
         Telemetry {
-            output_error: self
-                .observer
-                .innovation()
-                .first()
-                .copied()
-                .filter(|_| self.guard.accepted()),
+            output_error: self.guard.output_error(&self.observer),
             disturbance_estimate: None,
         }
     }

@@ -24,6 +24,7 @@
 //! seconds (bumpless re-entry). Commands are finite whatever the measurement
 //! ([`MeasurementGuard::finite`]).
 
+use crate::kalman::Observer;
 use serde::{Deserialize, Serialize};
 
 /// `[measurement]` of the design configuration: the settings of the measurement check (module
@@ -248,6 +249,30 @@ impl MeasurementGuard {
             (self.gain - self.ramp_per_step).max(0.0)
         };
         self.gain
+    }
+
+    /// One step of a controller with an observer: screen `y`, the observer's measurement
+    /// update, the innovation test, the sample dropped from the observer when rejected
+    /// ([`Observer::discard_measurement`]), the step concluded. Returns the verdict and the
+    /// gain for this step's command.
+    pub fn observe(&mut self, y: &[f64], observer: &mut Observer) -> (bool, f64) {
+        let screened = self.screen(y);
+        observer.measure(y);
+        let accepted = screened && self.innovation_ok(observer.innovation());
+        if !accepted {
+            observer.discard_measurement();
+        }
+        (accepted, self.conclude(accepted))
+    }
+
+    /// The observer's output error of the first output for the telemetry; `None` when the
+    /// last sample was rejected (the error is unknown).
+    pub fn output_error(&self, observer: &Observer) -> Option<f64> {
+        observer
+            .innovation()
+            .first()
+            .copied()
+            .filter(|_| self.accepted)
     }
 
     /// Whether the last concluded sample was accepted.

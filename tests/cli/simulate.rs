@@ -1,7 +1,7 @@
 //! `avc simulate` end to end: a design made by `avc design` on the rig's identified plant, a
 //! short run, and the one-line errors for bad names and a missing design.
 
-use crate::common::{assert_refused, avc};
+use crate::common::{arg, assert_refused, avc};
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
@@ -153,17 +153,12 @@ fn faulted_runs_are_analyzed_and_reported() {
     assert!(mpc.contains("NaN"), "the dropout is recorded as NaN");
 
     let results = d.join("results.json");
-    let analyze = || {
-        avc(&[
-            "analyze",
-            runs.to_str().unwrap(),
-            "-o",
-            results.to_str().unwrap(),
-        ])
+    let ok = |args: &[&str]| {
+        let o = avc(args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
     };
-    let o = analyze();
-    let text = String::from_utf8_lossy(&o.stdout).into_owned();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = ok(&["analyze", arg(&runs), "-o", arg(&results)]);
     assert!(
         text.contains("fault ldv-dropout@2+0.05: 2 s .. 2.05 s"),
         "{text}"
@@ -176,36 +171,16 @@ fn faulted_runs_are_analyzed_and_reported() {
     assert_eq!(r.faults.len(), 2);
     assert!(r.runs.iter().all(|run| run.output_rms.is_finite()));
     let figures = d.join("figures");
-    let o = avc(&[
-        "report",
-        runs.to_str().unwrap(),
-        "-o",
-        figures.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    ok(&["report", arg(&runs), "-o", arg(&figures)]);
 
     // the same runs as a lab would record them: gaps, no fault list
     let mut m: serde_json::Value = serde_json::from_str(&manifest).unwrap();
     m.as_object_mut().unwrap().remove("faults");
     std::fs::write(runs.join("manifest.json"), m.to_string()).unwrap();
-    let o = analyze();
-    let text = String::from_utf8_lossy(&o.stdout).into_owned();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = ok(&["analyze", arg(&runs), "-o", arg(&results)]);
     assert!(text.contains("mpc: 100 samples left out"), "{text}");
-    let o = avc(&[
-        "report",
-        runs.to_str().unwrap(),
-        "-o",
-        figures.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let o = avc(&[
-        "report",
-        results.to_str().unwrap(),
-        "-o",
-        figures.join("numbers").to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    ok(&["report", arg(&runs), "-o", arg(&figures)]);
+    ok(&["report", arg(&results), "-o", arg(&figures.join("numbers"))]);
 
     for (spec, needle) in [
         ("ldv-melt@1+1", "unknown kind `ldv-melt`"),

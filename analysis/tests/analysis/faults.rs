@@ -11,7 +11,7 @@ use avc_analysis::experiments::{
     run_scenario_for, run_scenario_with_faults, BaselineSettings, ControllerKind,
     ExperimentContext, Scenario,
 };
-use avc_analysis::runs::command_channel;
+use avc_analysis::runs::{command_channel, RunSet};
 use avc_analysis::sim::Fault;
 use avc_control::measurement::MeasurementCheck;
 use avc_control::pid::{AntiWindup, PidChannel, PidSettings};
@@ -49,6 +49,19 @@ const KINDS: [ControllerKind; 5] = [
     ControllerKind::Lqg,
     ControllerKind::MpcPaper,
 ];
+
+/// Every command of `kind`'s run in `set` is finite and within `+-u_max`.
+fn assert_commands_within(set: &RunSet, kind: ControllerKind, u_max: f64) {
+    let run = set.run(kind.name()).unwrap();
+    for act in &set.manifest.actuators {
+        let cmd = run.channel(&command_channel(act)).unwrap();
+        assert!(
+            cmd.iter()
+                .all(|v| v.is_finite() && v.abs() <= u_max * (1.0 + 1e-9)),
+            "{kind}: {act} command leaves +-{u_max} V or is not finite"
+        );
+    }
+}
 
 fn rms(x: &[f64]) -> f64 {
     (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
@@ -94,14 +107,7 @@ fn every_controller_survives_dropout_frozen_sensor_and_open_actuator() {
         let y = faulted.manifest.output.as_str();
         // the dropout is in the recorded output, as the controller saw it
         assert!(b.channel(y).unwrap()[(1.02 * fs) as usize].is_nan());
-        for act in &faulted.manifest.actuators {
-            let cmd = b.channel(&command_channel(act)).unwrap();
-            assert!(
-                cmd.iter()
-                    .all(|v| v.is_finite() && v.abs() <= u_max * (1.0 + 1e-9)),
-                "{kind}: {act} command leaves +-{u_max} V or is not finite"
-            );
-        }
+        assert_commands_within(&faulted, kind, u_max);
         let ya = a.channel(y).unwrap();
         let yb = b.channel(y).unwrap();
         let ratio = rms(&yb[yb.len() - last..]) / rms(&ya[ya.len() - last..]);
@@ -227,4 +233,42 @@ fn the_designs_survive_shifted_modes_and_scaled_damping() {
             );
         }
     }
+}
+
+/// The other two faults: a clipped sensor (it reads its 0.2 m/s range) and the truth's modes
+/// 3 % higher from 2 s on: every command finite and within the limit, the clip seen by the
+/// controllers (the output recorded at the range), the shifted loop still attenuating with
+/// the MPC.
+#[test]
+fn clipped_sensor_and_shifted_plant() {
+    let ctx = context();
+    let faults: Vec<Fault> = ["ldv-clip@1+0.1", "plant-shift:3@2+inf"]
+        .iter()
+        .map(|f| f.parse().unwrap())
+        .collect();
+    let mut kinds = vec![ControllerKind::Open];
+    kinds.extend(KINDS);
+    let set = run_scenario_with_faults(
+        &ctx,
+        Scenario::Random,
+        Some(8.0),
+        &kinds,
+        &faults,
+        &mut |_, _| (),
+    )
+    .unwrap();
+    let fs = ctx.fs_hz();
+    let u_max = ctx.setup().u_max;
+    let range = ctx.setup().output_range;
+    for kind in &kinds {
+        let run = set.run(kind.name()).unwrap();
+        let y = run.channel(&set.manifest.output).unwrap();
+        assert_eq!(y[(1.05 * fs) as usize].abs(), range, "{kind}: clipped");
+        assert_commands_within(&set, *kind, u_max);
+    }
+    let open = set.run("open").unwrap().channel("ldv").unwrap();
+    let mpc = set.run("mpc").unwrap().channel("ldv").unwrap();
+    let tail = (4.0 * fs) as usize;
+    let ratio = rms(&mpc[mpc.len() - tail..]) / rms(&open[open.len() - tail..]);
+    assert!(ratio < 0.7, "MPC on the shifted plant: {ratio}");
 }

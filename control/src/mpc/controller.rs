@@ -497,13 +497,7 @@ impl Controller for RepetitiveMpc {
             self.finish_previous_period();
         }
         self.started = true;
-        let screened = self.guard.screen(y);
-        self.observer.measure(y);
-        let accepted = screened && self.guard.innovation_ok(self.observer.innovation());
-        if !accepted {
-            self.observer.discard_measurement();
-        }
-        let gain = self.guard.conclude(accepted);
+        let (accepted, gain) = self.guard.observe(y, &mut self.observer);
         self.learn = accepted;
         let rollout = self.opts.saturation == SaturationHandling::Rollout;
         if rollout {
@@ -539,13 +533,7 @@ impl Controller for RepetitiveMpc {
 
     fn telemetry(&self) -> Telemetry {
         Telemetry {
-            // a rejected sample has no output error
-            output_error: self
-                .observer
-                .innovation()
-                .first()
-                .copied()
-                .filter(|_| self.guard.accepted()),
+            output_error: self.guard.output_error(&self.observer),
             disturbance_estimate: if self.opts.drc {
                 self.d_hat.first().copied()
             } else {

@@ -14,13 +14,13 @@ use avc_control::testing::check_controller;
 use faer::Mat;
 
 /// A measurement that drives the constraints: a 16 Hz sine of 1e-2 m/s plus a step.
-fn measurement(k: usize, _output: usize) -> f64 {
+pub fn measurement(k: usize, _output: usize) -> f64 {
     1e-2 * (2.0 * std::f64::consts::PI * 16.0 * k as f64 * 5e-4).sin()
         + if k > 300 { 5e-3 } else { 0.0 }
 }
 
-#[test]
-fn every_controller_keeps_the_contract() {
+/// Every controller of the crate, named: the MPC variants, the PID, the LQG in both forms.
+pub fn all_controllers() -> Vec<(String, Box<dyn Controller>)> {
     let mut controllers: Vec<(String, Box<dyn Controller>)> = Vec::new();
     for (nc, drc, saturation) in [
         (1, false, SaturationHandling::Rollout),
@@ -66,7 +66,12 @@ fn every_controller_keeps_the_contract() {
             Box::new(Lqg::new(&d.plant.sys, &d.plant.h, &settings).unwrap()),
         ));
     }
-    for (name, c) in &mut controllers {
-        check_controller(name, c.as_mut(), 1000, measurement).unwrap();
+    controllers
+}
+
+#[test]
+fn every_controller_keeps_the_contract() {
+    for (name, mut c) in all_controllers() {
+        check_controller(&name, c.as_mut(), 1000, measurement).unwrap();
     }
 }

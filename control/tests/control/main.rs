@@ -8,6 +8,7 @@ mod common;
 mod contract;
 mod controller;
 mod controller_alloc;
+mod faults;
 mod internal_model;
 mod kalman_reference;
 mod laguerre;
