@@ -20,7 +20,9 @@ fn coincident_curves_are_named_in_the_legend() {
 
 #[test]
 fn simulated_scenarios_are_recognised_by_name_and_band() {
-    let rec = TimeRecord::new(2000.0, 0.0, vec!["shaker".into()], vec![vec![0.0; 100]]).unwrap();
+    let record =
+        |n: usize| TimeRecord::new(2000.0, 0.0, vec!["shaker".into()], vec![vec![0.0; n]]).unwrap();
+    let rec = record(24_000);
     let set = |scenario: &str, band: Option<[f64; 2]>| RunSet {
         manifest: Manifest {
             scenario: scenario.into(),
@@ -45,4 +47,9 @@ fn simulated_scenarios_are_recognised_by_name_and_band() {
     // A user's runs that only share the name are not taken for the simulated scenario.
     assert!(sweep_of(&set("saturation", Some([5.0, 30.0]))).is_none());
     assert_eq!(default_window(&set("pulse", None)), None);
+    // a preview run ending before the window: the whole record
+    let mut short = set("random", Some([0.0, 800.0]));
+    assert_eq!(default_window(&short), Some(RANDOM_WINDOW));
+    short.runs[0].1 = record(100);
+    assert_eq!(default_window(&short), None);
 }
