@@ -1,5 +1,6 @@
 //! The integration tests of `avc-ident`, one module per subject, in one test binary.
 
+mod gaps;
 mod import_roundtrip;
 mod lti_reference;
 mod mutations;
