@@ -86,7 +86,7 @@ impl MeasurementCheck {
         if let Some(range) = self.range.filter(|r| r.is_nan() || *r <= 0.0) {
             return Err(bad("range", "must be > 0", range));
         }
-        if !(self.innovation_sigmas >= 0.0) {
+        if self.innovation_sigmas.is_nan() || self.innovation_sigmas < 0.0 {
             return Err(bad(
                 "innovation_sigmas",
                 "must be >= 0 (0: no innovation test)",
