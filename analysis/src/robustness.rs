@@ -7,9 +7,11 @@
 //!   ([`crate::predict::truth_closed_loop`]: the unconstrained law `K(z)` of the MPC, the PID
 //!   and the LQG, no noise, no limit); the MPC+DRC has no linear law (the RLS estimate is
 //!   time-varying): `None`, its run's boundedness is reported instead;
-//! - **bounded**: the simulated random run kept its commands finite and its output RMS over
-//!   the last quarter of the run within twice that of the first (a slowly diverging loop
-//!   fails it even when the amplifier's limit holds it);
+//!   within [`MARGINAL`] of 1 is *marginal* (the PID's integrator on a velocity output: the
+//!   plant's zero at DC leaves its eigenvalue at `z = 1`);
+//! - **bounded**: the simulated random run kept its commands finite and off the limit over the
+//!   last quarter of the run and its output RMS there within twice that of the first quarter
+//!   (a diverging loop fails it even when the amplifier's limit holds it);
 //! - **attenuation per mode**: `avc analyze`'s attenuation (dB, positive = reduced) of the
 //!   simulated random run against the open loop on the same perturbed truth, at the truth's
 //!   perturbed natural frequencies.
@@ -22,6 +24,21 @@ use crate::predict::{truth_closed_loop, PredictError};
 use crate::rig::truth::ModalPerturbation;
 use avc_control::linear::{LinearController, LinearError};
 use avc_control::lqg::EstimateForm;
+
+/// Distance of a spectral radius from 1 within which the loop is called marginal.
+pub const MARGINAL: f64 = 1e-6;
+
+/// The verdict on one loop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stability {
+    /// Radius below `1 - MARGINAL` (or no linear law) and the run bounded.
+    Stable,
+    /// Radius within [`MARGINAL`] of 1 and the run bounded.
+    Marginal,
+    /// Radius above `1 + MARGINAL`, or the run not bounded.
+    Unstable,
+}
 
 /// Why the scan cannot be run.
 #[derive(Debug, thiserror::Error)]
@@ -90,9 +107,19 @@ pub struct RobustnessRow {
 }
 
 impl RobustnessRow {
-    /// Stable: the linear loop's radius below 1 where there is one, and the run bounded.
+    /// The verdict from the radius (where there is a linear law) and the run.
+    pub fn stability(&self) -> Stability {
+        match self.spectral_radius {
+            _ if !self.bounded => Stability::Unstable,
+            Some(r) if r > 1.0 + MARGINAL => Stability::Unstable,
+            Some(r) if r >= 1.0 - MARGINAL => Stability::Marginal,
+            _ => Stability::Stable,
+        }
+    }
+
+    /// [`RobustnessRow::stability`] is [`Stability::Stable`].
     pub fn stable(&self) -> bool {
-        self.bounded && self.spectral_radius.is_none_or(|r| r < 1.0)
+        self.stability() == Stability::Stable
     }
 }
 
@@ -180,12 +207,16 @@ pub fn robustness_scan(
                 .channel(&set.manifest.output)
                 .expect("the manifest's output is recorded");
             let q = y.len() / 4;
-            let commands_finite = set.manifest.actuators.iter().all(|a| {
-                run.channel(a)
-                    .map(|u| u.iter().all(|v| v.is_finite()))
-                    .unwrap_or(false)
+            let u_max = set.manifest.u_max;
+            let commands_calm = set.manifest.actuators.iter().all(|a| {
+                run.channel(a).is_ok_and(|u| {
+                    u.iter().all(|v| v.is_finite())
+                        && u[u.len() - q..]
+                            .iter()
+                            .all(|v| v.abs() < (1.0 - 1e-9) * u_max)
+                })
             });
-            let bounded = commands_finite && rms(&y[y.len() - q..]) <= 2.0 * rms(&y[..q]);
+            let bounded = commands_calm && rms(&y[y.len() - q..]) <= 2.0 * rms(&y[..q]);
             let attenuation_db = results
                 .runs
                 .iter()
@@ -226,7 +257,11 @@ pub fn markdown_table(rows: &[RobustnessRow], modes: usize) -> String {
             r.case.damping_scale,
             r.controller,
             radius,
-            if r.stable() { "yes" } else { "**no**" }
+            match r.stability() {
+                Stability::Stable => "yes",
+                Stability::Marginal => "marginal",
+                Stability::Unstable => "**no**",
+            }
         ));
         for i in 0..modes {
             match (

@@ -113,9 +113,9 @@ fn every_controller_survives_dropout_frozen_sensor_and_open_actuator() {
         let ratio = rms(&yb[yb.len() - last..]) / rms(&ya[ya.len() - last..]);
         report.push(format!("{kind} {ratio:.4}"));
         if kind == ControllerKind::Pid {
-            // The PID baseline's own loop on the truth is marginal (spectral radius
-            // 1.00000002, `the_designs_survive_shifted_modes_and_scaled_damping`): its
-            // fault-free run is not stationary, so "the same run without faults" is no
+            // The PID baseline's own loop on the truth is marginal (its integrator's
+            // eigenvalue at z = 1, `the_designs_survive_shifted_modes_and_scaled_damping`) and
+            // its fault-free run is not stationary, so "the same run without faults" is no
             // reference over a window 10 s later. Asserted instead: that this is still so.
             let growth = rms(&ya[ya.len() - last..]) / rms(&ya[..last]);
             assert!(
@@ -194,12 +194,13 @@ fn faults_name_the_rigs_channels() {
 /// The robustness scan on three cases of issue 17's grid (8 s random runs), its verdicts
 /// pinned: with the modes 5 % lower or the damping doubled the MPCs and the LQG stay stable and
 /// the MPCs keep more than 20 dB on mode 1; with the modes 5 % higher and half the damping the
-/// MPC loop is unstable (radius 1.001) and only the LQG holds; the PID baseline is marginal even
-/// on the nominal truth (radius 1.00000002) and unstable in all three. The whole grid:
+/// MPC loop is unstable (radius 1.001) and only the LQG holds; the PID baseline is marginal on
+/// the truth's nominal modes (its integrator's eigenvalue at z = 1) and unstable with the
+/// modes shifted. The whole grid:
 /// `avc robustness` (table in ARCHITECTURE.md).
 #[test]
 fn the_designs_survive_shifted_modes_and_scaled_damping() {
-    use avc_analysis::robustness::{markdown_table, robustness_scan, RobustnessCase};
+    use avc_analysis::robustness::{markdown_table, robustness_scan, RobustnessCase, Stability};
     let ctx = context();
     let cases = [(-5.0, 1.0), (5.0, 0.5), (0.0, 2.0)].map(|(f, d)| RobustnessCase {
         frequency_shift_pct: f,
@@ -222,6 +223,9 @@ fn the_designs_survive_shifted_modes_and_scaled_damping() {
     assert_eq!(rows.len(), 12);
     for (r, want) in rows.iter().zip(expected.iter().flatten()) {
         assert_eq!(r.stable(), *want, "{} at {:?}: {r:?}", r.controller, r.case);
+        if r.controller == "pid" && r.case.frequency_shift_pct == 0.0 {
+            assert_eq!(r.stability(), Stability::Marginal, "{r:?}");
+        }
         assert_eq!(r.spectral_radius.is_some(), r.controller != "mpc-drc");
         if r.controller.starts_with("mpc") && r.stable() {
             let mode1 = r.attenuation_db[0].unwrap();
