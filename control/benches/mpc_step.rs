@@ -226,5 +226,28 @@ fn bench_kernels(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_steps, bench_full_horizon, bench_kernels);
+/// The measurement check alone (`control::measurement`), as every controller runs it per step
+/// on one output: screen, innovation test, conclude; its share of a step above.
+fn bench_measurement_check(c: &mut Criterion) {
+    use avc_control::measurement::{MeasurementCheck, MeasurementGuard};
+    let mut guard = MeasurementGuard::new(&MeasurementCheck::default(), 5e-4, 1, Some(&[1.0]))
+        .expect("default settings");
+    let mut k = 0u32;
+    c.bench_function("measurement_check_1_output", |b| {
+        b.iter(|| {
+            k = k.wrapping_add(1);
+            let y = [black_box(f64::from(k % 97) * 1e-3)];
+            let ok = guard.screen(&y) && guard.innovation_ok(black_box(&[0.1]));
+            black_box(guard.conclude(ok))
+        })
+    });
+}
+
+criterion_group!(
+    benches,
+    bench_steps,
+    bench_measurement_check,
+    bench_full_horizon,
+    bench_kernels
+);
 criterion_main!(benches);
