@@ -8,6 +8,7 @@
 use crate::gramian::{observability_gramian, GramianError};
 use crate::internal_model::{AugmentedSystem, InternalModel, InternalModelError, ModeSelection};
 use crate::kalman::{steady_state, KalmanError, KalmanTuning};
+use crate::measurement::{MeasurementCheck, MeasurementCheckError};
 use crate::modal_weights::{mode_projectors, process_noise};
 use crate::mpc::constraints::{ConstraintError, ConstraintSettings, InputConstraints};
 use crate::mpc::design::{MpcDesign, MpcDesignError, MpcSettings};
@@ -114,6 +115,9 @@ pub struct DesignConfig {
     pub drc: DrcSettings,
     /// What the MPC does while the actuators saturate (issue 7).
     pub saturation: SaturationSettings,
+    /// The check of every measurement sample ([`crate::measurement`], issue 17), for the MPC
+    /// and the baselines run beside it.
+    pub measurement: MeasurementCheck,
 }
 
 impl Default for DesignConfig {
@@ -127,6 +131,7 @@ impl Default for DesignConfig {
             observer: ObserverSettings::default(),
             drc: DrcSettings::default(),
             saturation: SaturationSettings::default(),
+            measurement: MeasurementCheck::default(),
         }
     }
 }
@@ -167,6 +172,9 @@ pub enum DesignError {
     /// The output metric of the DRC fit needs a stable plant.
     #[error("DRC feed-forward: {0}")]
     Gramian(#[from] GramianError),
+    /// A `[measurement]` setting is out of range.
+    #[error("config `measurement`: {0}")]
+    Measurement(#[from] MeasurementCheckError),
 }
 
 /// The discrete plant split into actuator and disturbance channels.
@@ -302,6 +310,7 @@ impl RepetitiveDesign {
                 });
             }
         }
+        config.measurement.validate()?;
         let dp = DiscretePlant::new(plant, config.ts, &config.disturbance_inputs)?;
         let selection = match ModeSelection::parse(&config.internal_model)? {
             ModeSelection::FirstPlantMode => ModeSelection::Nearest(vec![first_mode_hz(&dp.sys)?]),

@@ -20,18 +20,21 @@ use super::scenario::{
 };
 use crate::rig::config::RigConfig;
 use crate::rig::sampled::{sampled_truth, SampledTruth};
-use crate::rig::truth::{TruthModel, LDV, SHAKER};
+use crate::rig::truth::{ModalPerturbation, TruthModel, LDV, SHAKER};
 use crate::signals::SampleGrid;
 use crate::sim::{ClosedLoop, OpenLoop, Setup};
 use avc_control::controller::{Controller, Telemetry};
 use avc_control::design::RepetitiveDesign;
 use avc_control::lqg::{Lqg, LqgSettings};
+use avc_control::measurement::MeasurementCheck;
 use avc_control::mpc::controller::{RepetitiveMpc, RuntimeOptions, SaturationHandling};
 use avc_ident::lti::StateSpace;
 use faer::Mat;
 
 /// The shared set-up of the experiments (see the module documentation).
+#[derive(Clone)]
 pub struct Bench {
+    pub(crate) rig: RigConfig,
     pub(crate) design: RepetitiveDesign,
     /// Truth model ZOH-discretised at the design's period; patch inputs in actuator volts.
     pub(crate) plant: StateSpace,
@@ -187,19 +190,11 @@ impl Bench {
                 });
             }
         }
-        let patch_volts = actuator_volts(&truth.sys, gain)?;
-        let delayed: Vec<usize> = design
-            .plant
-            .sys
-            .inputs()
-            .iter()
-            .filter_map(|a| patch_volts.inputs().iter().position(|n| n == a))
-            .collect();
         let SampledTruth {
             plant,
             input_delay,
             output_delay,
-        } = sampled_truth(rig, &patch_volts, ts, &delayed)?;
+        } = simulated_plant(rig, design, &truth)?;
         let noise = &rig.noise;
         let on = if noise.enabled { 1.0 } else { 0.0 };
         let setup = Setup {
@@ -234,6 +229,7 @@ impl Bench {
         let saturation_force_n =
             SATURATION_OVERLOAD * cancelling_force(&plant, &setup.actuators, u_max, &band)?;
         Ok(Bench {
+            rig: rig.clone(),
             design: design.clone(),
             plant,
             setup,
@@ -241,6 +237,25 @@ impl Bench {
             modes_hz,
             cancelling_force_n,
             saturation_force_n,
+        })
+    }
+
+    /// The simulated plant of the rig with its modes perturbed ([`ModalPerturbation`]): the
+    /// same states, channels, units and delays as [`Bench::plant`].
+    pub fn perturbed_plant(
+        &self,
+        perturbation: ModalPerturbation,
+    ) -> Result<StateSpace, ExperimentError> {
+        let truth = TruthModel::perturbed(&self.rig, perturbation)?;
+        Ok(simulated_plant(&self.rig, &self.design, &truth)?.plant)
+    }
+
+    /// This bench with the truth's modes perturbed ([`ModalPerturbation`]): the plant replaced,
+    /// everything else (wiring, units, amplitudes of the nominal rig) kept.
+    pub fn perturbed(&self, perturbation: ModalPerturbation) -> Result<Bench, ExperimentError> {
+        Ok(Bench {
+            plant: self.perturbed_plant(perturbation)?,
+            ..self.clone()
         })
     }
 
@@ -321,6 +336,7 @@ impl Bench {
         let opts = RuntimeOptions {
             drc,
             saturation: saturation.unwrap_or(defaults.saturation),
+            measurement: self.measurement_check(),
             ..defaults
         };
         Ok(self.scaled(Box::new(RepetitiveMpc::new(d, opts)?)))
@@ -343,8 +359,22 @@ impl Bench {
             measurement_noise: Mat::<f64>::identity(p, p) * faer::Scale(d.config.observer.rf),
             u_max: vec![self.setup.u_max / self.command_scale; m],
             form: Default::default(),
+            measurement: self.measurement_check(),
         };
         Ok(Lqg::new(sys, &d.plant.h, &settings)?)
+    }
+
+    /// The measurement check of every controller on this bench: the design's `[measurement]`
+    /// settings, the range the smaller of theirs and the rig's sensor range (the simulator
+    /// clips the measured output there).
+    pub fn measurement_check(&self) -> MeasurementCheck {
+        let mut check = self.design.config.measurement.clone();
+        let rig = Some(self.setup.output_range).filter(|r| r.is_finite());
+        check.range = match (check.range, rig) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        check
     }
 
     /// The closed loop on the truth model.
@@ -356,6 +386,30 @@ impl Bench {
     pub fn welch(&self) -> avc_ident::spectral::WelchConfig {
         paper_random_welch(self.fs_hz())
     }
+}
+
+/// The truth model `truth` of `rig` as the simulator runs it: patch inputs in actuator volts,
+/// sampled at the design's period with the rig's delays on the actuator inputs
+/// ([`sampled_truth`]).
+fn simulated_plant(
+    rig: &RigConfig,
+    design: &RepetitiveDesign,
+    truth: &TruthModel,
+) -> Result<SampledTruth, ExperimentError> {
+    let patch_volts = actuator_volts(&truth.sys, rig.amplifier.gain)?;
+    let delayed: Vec<usize> = design
+        .plant
+        .sys
+        .inputs()
+        .iter()
+        .filter_map(|a| patch_volts.inputs().iter().position(|n| n == a))
+        .collect();
+    Ok(sampled_truth(
+        rig,
+        &patch_volts,
+        design.config.ts,
+        &delayed,
+    )?)
 }
 
 /// `sys` with every input except the shaker rescaled from amplifier input to actuator volts
