@@ -55,7 +55,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("avc: {}", cmd::one_line(e.as_ref()));
+            eprintln!("avc: {}", avc_ident::message::one_line(e.as_ref()));
             ExitCode::from(2)
         }
     }

@@ -141,3 +141,41 @@ pub fn coherence_weights(frf: &Frf) -> Option<Vec<f64>> {
             .collect(),
     )
 }
+
+/// Why [`std_weights`] gives no weights.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StdWeightsError {
+    /// The FRF carries no standard deviation.
+    #[error("the FRF file has no .std columns (avc frf --estimator lpm or --std)")]
+    NoStd,
+    /// No line has a finite, positive standard deviation.
+    #[error("every line has a zero or infinite std")]
+    NoInformation,
+}
+
+/// Per-line weights from the FRF's standard deviation: `1 / rms(std)` over the line's channels,
+/// scaled to a largest weight of 1 (a zero or `inf` std: weight 0).
+pub fn std_weights(frf: &Frf) -> Result<Vec<f64>, StdWeightsError> {
+    let sd = frf.std().ok_or(StdWeightsError::NoStd)?;
+    let w: Vec<f64> = sd
+        .iter()
+        .map(|s| {
+            let n = (s.nrows() * s.ncols()) as f64;
+            let ms: f64 = s
+                .col_iter()
+                .flat_map(|c| c.iter().map(|v| v * v).collect::<Vec<_>>())
+                .sum::<f64>()
+                / n;
+            if ms > 0.0 && ms.is_finite() {
+                1.0 / ms.sqrt()
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let max = w.iter().copied().fold(0.0, f64::max);
+    if max <= 0.0 {
+        return Err(StdWeightsError::NoInformation);
+    }
+    Ok(w.into_iter().map(|v| v / max).collect())
+}

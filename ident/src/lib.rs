@@ -21,7 +21,7 @@
 //! - [`impact`]: hammer tests: one record per hit, force/exponential windows, overload and
 //!   double-hit rejection, H1/H2;
 //! - [`import`]: FRFs and time records from CSV, UFF or MAT files, by extension or format;
-//! - [`fsio`]: atomic output files.
+//! - [`fsio`]: atomic output files; [`message`]: the one-line error message of the front ends.
 
 pub mod connect;
 pub mod discretize;
@@ -35,6 +35,7 @@ pub mod linalg;
 pub mod lpm;
 pub mod lti;
 pub mod mat;
+pub mod message;
 pub mod modal;
 pub mod model_io;
 pub mod names;

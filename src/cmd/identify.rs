@@ -3,7 +3,7 @@
 use super::input::FormatArg;
 use super::CmdResult;
 use avc_ident::frf::Frf;
-use avc_ident::identify::{coherence_weights, identify, Target};
+use avc_ident::identify::{coherence_weights, identify, std_weights, Target};
 use avc_ident::import::read_frf;
 use avc_ident::lti::StateSpace;
 use avc_ident::model_io::write_model;
@@ -106,35 +106,6 @@ enum WeightArg {
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum RefineArg {
     Ml,
-}
-
-/// Per-line weights `1 / rms(std)` over the line's channels, scaled to a largest weight of 1
-/// (`inf` std: weight 0).
-fn std_weights(frf: &Frf) -> Result<Vec<f64>, String> {
-    let sd = frf.std().ok_or(
-        "--weight std: the FRF file has no .std columns (avc frf --estimator lpm or --std)",
-    )?;
-    let w: Vec<f64> = sd
-        .iter()
-        .map(|s| {
-            let n = (s.nrows() * s.ncols()) as f64;
-            let ms: f64 = s
-                .col_iter()
-                .flat_map(|c| c.iter().map(|v| v * v).collect::<Vec<_>>())
-                .sum::<f64>()
-                / n;
-            if ms > 0.0 && ms.is_finite() {
-                1.0 / ms.sqrt()
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    let max = w.iter().copied().fold(0.0, f64::max);
-    if max <= 0.0 {
-        return Err("--weight std: every line has a zero or infinite std".into());
-    }
-    Ok(w.into_iter().map(|v| v / max).collect())
 }
 
 fn parse_order(s: &str) -> Result<Order, String> {
@@ -295,7 +266,7 @@ pub fn run(a: Args) -> CmdResult {
             coherence_weights(&frf)
                 .ok_or("--weight coherence: the FRF file has no .coh columns")?,
         ),
-        WeightArg::Std => Some(std_weights(&frf)?),
+        WeightArg::Std => Some(std_weights(&frf).map_err(|e| format!("--weight std: {e}"))?),
     };
     let target = target(&a).map_err(|e| format!("{}: {e}", a.frf.display()))?;
     let found = identify(&frf, target, &options(&a), weights.as_deref())
