@@ -22,7 +22,9 @@ pub fn with_array<'py, T: Element, R>(
     let a = a
         .downcast::<PyArrayDyn<T>>()
         .map_err(|e| avc_msg(format!("{what}: not a {dtype} array: {e}")))?;
-    let r = a.try_readonly().map_err(|e| avc_msg(format!("{what}: {e}")))?;
+    let r = a
+        .try_readonly()
+        .map_err(|e| avc_msg(format!("{what}: {e}")))?;
     f(r.as_array())
 }
 

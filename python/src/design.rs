@@ -21,10 +21,7 @@ fn config_arg(py: Python<'_>, x: Option<&Bound<'_, PyAny>>) -> PyResult<DesignCo
         return Ok(DesignConfig::default());
     };
     if x.downcast::<PyDict>().is_ok() {
-        let json: String = py
-            .import("json")?
-            .call_method1("dumps", (x,))?
-            .extract()?;
+        let json: String = py.import("json")?.call_method1("dumps", (x,))?.extract()?;
         return serde_json::from_str(&json).map_err(|e| avc_msg(format!("config: {e}")));
     }
     let path: PathBuf = x
@@ -106,7 +103,8 @@ impl PyDesign {
     /// The settings used, as a dict (the keys of a design TOML).
     #[getter]
     fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let json = serde_json::to_string(&self.design.config).map_err(|e| avc_msg(e.to_string()))?;
+        let json =
+            serde_json::to_string(&self.design.config).map_err(|e| avc_msg(e.to_string()))?;
         py.import("json")?.call_method1("loads", (json,))
     }
     /// The discrete design plant (actuator inputs) the controller was designed on.
@@ -209,7 +207,9 @@ impl PyController {
         } else {
             let mut k = 0;
             for item in y.try_iter().map_err(|_| {
-                avc_msg(format!("y: expected {p} measurements (a float or a sequence)"))
+                avc_msg(format!(
+                    "y: expected {p} measurements (a float or a sequence)"
+                ))
             })? {
                 let v: f64 = item?.extract()?;
                 if k < p {
@@ -218,9 +218,7 @@ impl PyController {
                 k += 1;
             }
             if k != p {
-                return Err(avc_msg(format!(
-                    "y: expected {p} measurements, found {k}"
-                )));
+                return Err(avc_msg(format!("y: expected {p} measurements, found {k}")));
             }
         }
         self.mpc.step(&self.y, out);
@@ -248,10 +246,10 @@ impl PyController {
     }
     /// ``step`` writing the commands into ``out`` (a float64 array of ``ninputs``).
     fn step_into(&mut self, y: &Bound<'_, PyAny>, out: &Bound<'_, PyArray1<f64>>) -> PyResult<()> {
-        let mut w = out.try_readwrite().map_err(|e| avc_msg(format!("out: {e}")))?;
-        let s = w
-            .as_slice_mut()
+        let mut w = out
+            .try_readwrite()
             .map_err(|e| avc_msg(format!("out: {e}")))?;
+        let s = w.as_slice_mut().map_err(|e| avc_msg(format!("out: {e}")))?;
         if s.len() != self.mpc.ninputs() {
             return Err(avc_msg(format!(
                 "out: expected {} elements, found {}",

@@ -36,8 +36,7 @@ impl PyRuns {
     /// The manifest as a dict.
     #[getter]
     fn manifest<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let json =
-            serde_json::to_string(&self.set.manifest).map_err(|e| avc_msg(e.to_string()))?;
+        let json = serde_json::to_string(&self.set.manifest).map_err(|e| avc_msg(e.to_string()))?;
         py.import("json")?.call_method1("loads", (json,))
     }
     /// Controller names, in manifest order.

@@ -47,9 +47,11 @@ pub fn model_arg(x: &Bound<'_, PyAny>, what: &str) -> PyResult<StateSpace> {
     if let Ok(m) = x.downcast::<PyModel>() {
         return Ok(m.get().sys.clone());
     }
-    let path: PathBuf = x
-        .extract()
-        .map_err(|_| avc_msg(format!("{what}: expected an avc.Model or a model JSON path")))?;
+    let path: PathBuf = x.extract().map_err(|_| {
+        avc_msg(format!(
+            "{what}: expected an avc.Model or a model JSON path"
+        ))
+    })?;
     read_model(&path).or_avc("")
 }
 
