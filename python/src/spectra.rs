@@ -181,10 +181,7 @@ fn frf(
     let estimator: Estimator = parse(estimator, "estimator")?;
     let config = WelchConfig {
         nperseg,
-        overlap: match noverlap {
-            Some(n) => Overlap::Samples(n),
-            None => Overlap::Fraction(0.5),
-        },
+        overlap: Overlap::Samples(noverlap.unwrap_or(nperseg / 2)),
         window: parse::<Window>(window, "window")?,
         detrend: parse::<Detrend>(detrend, "detrend")?,
     };

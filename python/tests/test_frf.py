@@ -25,7 +25,7 @@ def in_band(f):
 
 
 @pytest.mark.parametrize("window", ["hann", "hamming", "flattop"])
-@pytest.mark.parametrize("nperseg,noverlap", [(512, None), (1024, 768)])
+@pytest.mark.parametrize("nperseg,noverlap", [(512, None), (511, None), (1024, 768)])
 def test_siso_h1_and_coherence_equal_scipy(record, window, nperseg, noverlap):
     fs, ch = record
     u, y = ch["shaker"], ch["ldv"]
