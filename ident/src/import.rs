@@ -8,6 +8,7 @@ use crate::fsio::WriteError;
 use crate::mat::{self, MatError};
 pub use crate::names::{channel_name, unique_names};
 use crate::record::{self, RecordFileError, TimeRecord};
+pub use crate::table::Delimiter;
 use crate::uff::{self, Encoding, Precision, UffError};
 use std::path::{Path, PathBuf};
 
@@ -33,9 +34,12 @@ impl std::str::FromStr for Format {
     }
 }
 
-/// How to make a time record of a MAT numeric matrix (ignored for other files).
+/// How to read a time record: the CSV delimiter, and how to make a record of a MAT numeric
+/// matrix (ignored for other files).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RecordOptions {
+    /// CSV: the field separator, detected from the header row by default.
+    pub delimiter: Delimiter,
     /// The variable to read; by default the only dSPACE struct or 2-D numeric matrix.
     pub variable: Option<String>,
     /// 1-based column holding the time in seconds.
@@ -109,10 +113,20 @@ fn read_bytes(path: &Path) -> Result<Vec<u8>, ImportError> {
     })
 }
 
-/// Read an FRF (CSV or UFF).
-pub fn read_frf(path: &Path, format: Format) -> Result<Frf, ImportError> {
+/// The text of a CSV file, refused with the byte offset when it is not UTF-8.
+fn read_text(path: &Path) -> Result<String, ImportError> {
+    String::from_utf8(read_bytes(path)?).map_err(|e| {
+        content(path)(format!(
+            "not UTF-8 text (byte {}); save the CSV as UTF-8",
+            e.utf8_error().valid_up_to()
+        ))
+    })
+}
+
+/// Read an FRF (CSV with fields separated by `delimiter`, or UFF).
+pub fn read_frf(path: &Path, format: Format, delimiter: Delimiter) -> Result<Frf, ImportError> {
     match resolve(path, format)? {
-        Format::Csv => Ok(frf::read_frf(path)?),
+        Format::Csv => Ok(frf::parse_frf_with(&read_text(path)?, path, delimiter)?),
         Format::Uff => {
             let f = uff::read_uff(path)?;
             uff::frf_from_records(&f.records).map_err(content(path))
@@ -130,7 +144,11 @@ pub fn read_record(
     opts: &RecordOptions,
 ) -> Result<TimeRecord, ImportError> {
     match resolve(path, format)? {
-        Format::Csv => Ok(record::read_record(path)?),
+        Format::Csv => Ok(record::parse_record_with(
+            &read_text(path)?,
+            path,
+            opts.delimiter,
+        )?),
         Format::Uff => {
             let f = uff::read_uff(path)?;
             uff::record_from_records(&f.records).map_err(content(path))
@@ -147,20 +165,18 @@ pub fn read_record(
 pub fn read_data(path: &Path, format: Format, opts: &RecordOptions) -> Result<Data, ImportError> {
     match resolve(path, format)? {
         Format::Csv => {
-            let bytes = read_bytes(path)?;
-            let text = String::from_utf8(bytes).map_err(|e| {
-                content(path)(format!(
-                    "not UTF-8 text (byte {}); save the CSV as UTF-8",
-                    e.utf8_error().valid_up_to()
-                ))
-            })?;
-            let is_frf = crate::table::Table::parse(&text)
+            let text = read_text(path)?;
+            let is_frf = crate::table::Table::parse_with(&text, opts.delimiter)
                 .map(|t| t.header[0] == "freq_hz")
                 .unwrap_or(false);
             if is_frf {
-                Ok(Data::Frf(frf::parse_frf(&text, path)?))
+                Ok(Data::Frf(frf::parse_frf_with(&text, path, opts.delimiter)?))
             } else {
-                Ok(Data::Record(record::parse_record(&text, path)?))
+                Ok(Data::Record(record::parse_record_with(
+                    &text,
+                    path,
+                    opts.delimiter,
+                )?))
             }
         }
         Format::Uff => {

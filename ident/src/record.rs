@@ -17,7 +17,7 @@
 //! record, and the same record always gives the same bytes.
 
 use crate::fsio::WriteError;
-use crate::table::{push_f64, Table, TableError};
+use crate::table::{push_f64, Delimiter, Table, TableError};
 use std::path::{Path, PathBuf};
 
 /// Largest deviation of a time stamp from the uniform grid, in sample periods.
@@ -212,9 +212,18 @@ pub fn read_record(path: &Path) -> Result<TimeRecord, RecordFileError> {
     parse_record(&text, path)
 }
 
-/// Parse time-record CSV text; `path` is used in error messages only.
+/// Parse time-record CSV text, detecting the delimiter; `path` is used in error messages only.
 pub fn parse_record(text: &str, path: &Path) -> Result<TimeRecord, RecordFileError> {
-    let mut t = Table::parse(text).map_err(|source| RecordFileError::Syntax {
+    parse_record_with(text, path, Delimiter::Auto)
+}
+
+/// Parse time-record CSV text with fields separated by `delimiter` ([`crate::table`]).
+pub fn parse_record_with(
+    text: &str,
+    path: &Path,
+    delimiter: Delimiter,
+) -> Result<TimeRecord, RecordFileError> {
+    let mut t = Table::parse_with(text, delimiter).map_err(|source| RecordFileError::Syntax {
         path: path.to_path_buf(),
         source,
     })?;

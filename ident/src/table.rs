@@ -1,11 +1,14 @@
 //! The numeric CSV layer shared by the time-record and FRF files (ARCHITECTURE.md, "File formats").
 //!
 //! A table is: optional `#` comment lines (anywhere), one header row of names, then rows of
-//! comma-separated decimal numbers, all of the header's width. Blank lines are skipped; a UTF-8
+//! decimal numbers, all of the header's width, separated by a [`Delimiter`]: comma, tab or
+//! semicolon, given or detected from the header row (the most frequent of the three outside
+//! quotes; comma when it has none). Fields may be quoted (`"ldv/piezo1.re"`, RFC 4180, through
+//! the `csv` crate); spaces around a field are ignored. Blank lines are skipped; a UTF-8
 //! byte-order mark, CRLF line ends and trailing separators (`1,2,`) are accepted. Decimal commas
-//! (`1,5;2,25` or `1,5,2,25`) are refused with a hint, never misread. Numbers
-//! are parsed with Rust's `f64` parser, so `NaN` and `inf` are accepted here; whether a
-//! non-finite value is allowed is the caller's decision (coherence may be NaN, samples may not).
+//! (`1,5;2,25` or `1,5,2,25`) are refused with a hint, never misread. Numbers are parsed with
+//! Rust's `f64` parser, so `NaN` and `inf` are accepted here; whether a non-finite value is
+//! allowed is the caller's decision (coherence may be NaN, samples may not).
 //! Line numbers are 1-based lines of the file; columns are 1-based field positions.
 //!
 //! Writers use [`fmt_f64`]: the shortest decimal that reads back to the same `f64`, so a
@@ -13,12 +16,65 @@
 
 use std::fmt::Write;
 
+/// The field separator of a table, or `Auto` to detect it from the header row.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Delimiter {
+    #[default]
+    Auto,
+    Comma,
+    Tab,
+    Semicolon,
+}
+
+impl Delimiter {
+    /// The separator byte (`Auto` is resolved by [`Delimiter::detect`] first).
+    fn byte(self) -> u8 {
+        match self {
+            Delimiter::Auto | Delimiter::Comma => b',',
+            Delimiter::Tab => b'\t',
+            Delimiter::Semicolon => b';',
+        }
+    }
+
+    /// The separator of a header row: the most frequent of comma, tab and semicolon outside
+    /// double quotes (ties: comma, then tab); comma when the row has none.
+    pub fn detect(header: &str) -> Delimiter {
+        let (mut quoted, mut n) = (false, [0usize; 3]);
+        for c in header.chars() {
+            match c {
+                '"' => quoted = !quoted,
+                ',' if !quoted => n[0] += 1,
+                '\t' if !quoted => n[1] += 1,
+                ';' if !quoted => n[2] += 1,
+                _ => {}
+            }
+        }
+        let best = (0..3).fold(0, |b, k| if n[k] > n[b] { k } else { b });
+        [Delimiter::Comma, Delimiter::Tab, Delimiter::Semicolon][best]
+    }
+}
+
+impl std::str::FromStr for Delimiter {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "auto" => Ok(Delimiter::Auto),
+            "comma" | "," => Ok(Delimiter::Comma),
+            "tab" | "\\t" | "\t" => Ok(Delimiter::Tab),
+            "semicolon" | ";" => Ok(Delimiter::Semicolon),
+            _ => Err(format!(
+                "unknown delimiter `{s}` (auto, comma, tab, semicolon)"
+            )),
+        }
+    }
+}
+
 /// A parsed table, stored column by column.
 #[derive(Debug, Clone)]
 pub struct Table {
     /// Comment lines without the leading `#` and surrounding spaces, with their line numbers.
     pub comments: Vec<(usize, String)>,
-    /// Header names (trimmed).
+    /// Header names (trimmed, unquoted).
     pub header: Vec<String>,
     /// Line number of the header.
     pub header_line: usize,
@@ -37,37 +93,88 @@ pub struct TableError {
     pub msg: String,
 }
 
+/// Whether a line (trimmed) is a `#` comment.
+fn is_comment(l: &str) -> bool {
+    l.starts_with('#')
+}
+
 impl Table {
-    /// Parse `text`. An empty header field, a row of the wrong width, or a field that is not a
-    /// number is an error naming its line and column.
+    /// Parse `text`, detecting the delimiter ([`Table::parse_with`] with [`Delimiter::Auto`]).
     pub fn parse(text: &str) -> Result<Table, TableError> {
+        Table::parse_with(text, Delimiter::Auto)
+    }
+
+    /// Parse `text` with fields separated by `delimiter`. An empty header field, a row of the
+    /// wrong width, or a field that is not a number is an error naming its line and column.
+    pub fn parse_with(text: &str, delimiter: Delimiter) -> Result<Table, TableError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut comments = Vec::new();
+        let mut first_row = None;
+        // The reader gives the byte where its search for a record began, before the blank and
+        // comment lines it skips: the record's line is the first other line from there.
+        let line_starts: Vec<usize> = std::iter::once(0)
+            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        let mut skipped = Vec::with_capacity(line_starts.len());
+        for (i, raw) in text.lines().enumerate() {
+            let l = raw.trim();
+            if let Some(c) = l.strip_prefix('#') {
+                comments.push((i + 1, c.trim().to_string()));
+            } else if first_row.is_none() && !l.is_empty() {
+                first_row = Some(l);
+            }
+            skipped.push(l.is_empty() || is_comment(l));
+        }
+        let line_of = |byte: u64| {
+            let b = (byte as usize).min(text.len());
+            let rest = text.as_bytes()[b..].iter();
+            let b = b + rest.take_while(|&&c| c == b'\r' || c == b'\n').count();
+            let mut line = line_starts.partition_point(|&s| s <= b).max(1);
+            while skipped.get(line - 1) == Some(&true) {
+                line += 1;
+            }
+            line
+        };
+        let delimiter = match delimiter {
+            Delimiter::Auto => Delimiter::detect(first_row.unwrap_or("")),
+            d => d,
+        };
+        let mut reader = csv::ReaderBuilder::new()
+            .delimiter(delimiter.byte())
+            .has_headers(false)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
         let mut header: Option<(usize, Vec<String>)> = None;
         let mut columns: Vec<Vec<f64>> = Vec::new();
         let mut row_lines = Vec::new();
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        for (i, raw) in text.lines().enumerate() {
-            let line = i + 1;
-            let l = raw.trim();
-            if l.contains(';') && !l.starts_with('#') {
-                return Err(TableError {
-                    line,
-                    column: 1,
-                    msg: "`;` separators (a decimal-comma export?): write `,`-separated values with `.` as the decimal point".into(),
-                });
+        let mut record = csv::StringRecord::new();
+        loop {
+            match reader.read_record(&mut record) {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(e) => {
+                    return Err(TableError {
+                        line: e.position().map_or(1, |p| line_of(p.byte())),
+                        column: 1,
+                        msg: e.to_string(),
+                    })
+                }
             }
+            let line = record.position().map_or(1, |p| line_of(p.byte()));
             // Trailing separators, as some spreadsheets write them.
-            let l = l.trim_end_matches(|c: char| c == ',' || c.is_whitespace());
-            if l.is_empty() {
+            let width = (0..record.len())
+                .rev()
+                .find(|&k| !record[k].is_empty())
+                .map_or(0, |k| k + 1);
+            if width == 0 || is_comment(&record[0]) {
                 continue;
             }
-            if let Some(c) = l.strip_prefix('#') {
-                comments.push((line, c.trim().to_string()));
-                continue;
-            }
+            let fields = record.iter().take(width);
             match &header {
                 None => {
-                    let names: Vec<String> = l.split(',').map(|s| s.trim().to_string()).collect();
+                    let names: Vec<String> = fields.map(str::to_string).collect();
                     if let Some(k) = names.iter().position(|n| n.is_empty()) {
                         return Err(TableError {
                             line,
@@ -79,35 +186,32 @@ impl Table {
                     header = Some((line, names));
                 }
                 Some((_, names)) => {
-                    let mut n = 0;
-                    for (k, field) in l.split(',').enumerate() {
-                        if k >= names.len() {
-                            return Err(TableError {
-                                line,
-                                column: k + 1,
-                                msg: format!(
-                                    "more fields than the {} header columns (decimal commas? use `.` as the decimal point)",
-                                    names.len()
-                                ),
-                            });
-                        }
-                        let f = field.trim();
+                    if width > names.len() {
+                        return Err(TableError {
+                            line,
+                            column: names.len() + 1,
+                            msg: format!(
+                                "more fields than the {} header columns (decimal commas? use `.` as the decimal point)",
+                                names.len()
+                            ),
+                        });
+                    }
+                    for (k, f) in fields.enumerate() {
                         let v = f.parse::<f64>().map_err(|_| TableError {
                             line,
                             column: k + 1,
-                            msg: format!("`{f}` in column `{}` is not a number", names[k]),
+                            msg: not_a_number(f, &names[k]),
                         })?;
                         columns[k].push(v);
-                        n = k + 1;
                     }
-                    if n < names.len() {
+                    if width < names.len() {
                         return Err(TableError {
                             line,
-                            column: n + 1,
+                            column: width + 1,
                             msg: format!(
-                                "{n} fields, the header has {} (missing `{}`)",
+                                "{width} fields, the header has {} (missing `{}`)",
                                 names.len(),
-                                names[n]
+                                names[width]
                             ),
                         });
                     }
@@ -137,6 +241,18 @@ impl Table {
             let (k, v) = c.split_once('=')?;
             (k.trim() == key).then_some((*line, v.trim()))
         })
+    }
+}
+
+/// Why `field` of column `name` is not a number, with the decimal-comma hint when it is one.
+fn not_a_number(field: &str, name: &str) -> String {
+    if field.contains(',') && field.replace(',', ".").parse::<f64>().is_ok() {
+        format!("`{field}` in column `{name}` has a decimal comma: write `.` as the decimal point")
+    } else if let Some(sep) = [';', '\t', ','].into_iter().find(|&c| field.contains(c)) {
+        let shown: String = field.chars().take(40).collect();
+        format!("`{shown}...` in column `{name}` is not a number (fields separated by {sep:?}? another delimiter)")
+    } else {
+        format!("`{field}` in column `{name}` is not a number")
     }
 }
 
@@ -215,8 +331,46 @@ mod tests {
         assert_eq!(t.header, ["a", "b"]);
         assert_eq!(t.columns[1], [2.0, 4.0]);
         let e = Table::parse("a;b\n1,5;2,5\n").unwrap_err();
-        assert!(e.msg.contains("decimal point") && e.line == 1, "{e}");
+        assert!(
+            e.msg.contains("decimal comma") && (e.line, e.column) == (2, 1),
+            "{e}"
+        );
         let e = Table::parse("a,b\n1,5,2,5\n").unwrap_err();
         assert!(e.msg.contains("decimal commas") && e.line == 2, "{e}");
+    }
+
+    #[test]
+    fn dialects_and_quotes_give_the_same_table() {
+        let comma = Table::parse("# c\nt,\"a b\",c\n0,1.5,2\n1,-3,4e2\n").unwrap();
+        for (text, d) in [
+            (
+                "# c\n\"t\"\t\"a b\"\t\"c\"\n0\t1.5\t2\n1\t-3\t4e2\n",
+                Delimiter::Auto,
+            ),
+            (
+                "# c\n\"t\";\"a b\";c\r\n0;1.5;2\r\n\r\n1;\"-3\";4e2;\r\n",
+                Delimiter::Auto,
+            ),
+            ("# c\nt;a b;c\n0;1.5;2\n1;-3;4e2\n", Delimiter::Semicolon),
+            (
+                "# c\nt,a b,c\n# mid, \"x\n0,1.5,2\n1,-3,4e2\n",
+                Delimiter::Comma,
+            ),
+        ] {
+            let t = Table::parse_with(text, d).unwrap();
+            assert_eq!(t.header, comma.header, "{text:?}");
+            assert_eq!(t.columns, comma.columns, "{text:?}");
+            assert_eq!(t.comments[0], (1, "c".to_string()));
+        }
+        assert_eq!(comma.header, ["t", "a b", "c"]);
+        assert_eq!(comma.row_lines, [3, 4]);
+        // A tab file read as comma-separated is one column per row: the header's width tells.
+        let e = Table::parse_with("a\tb\n1\t2\n", Delimiter::Comma).unwrap_err();
+        assert_eq!((e.line, e.column), (2, 1), "{e}");
+        let e = Table::parse("a\tb\n1\t2,5\n").unwrap_err();
+        assert!(e.msg.contains("decimal comma") && e.column == 2, "{e}");
+        assert_eq!(Delimiter::detect("\"a;b\",c"), Delimiter::Comma);
+        assert_eq!("tab".parse::<Delimiter>(), Ok(Delimiter::Tab));
+        assert!("|".parse::<Delimiter>().is_err());
     }
 }

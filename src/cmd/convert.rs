@@ -1,6 +1,6 @@
 //! `avc convert`: FRFs and time records between CSV, UFF58 (ASCII or binary) and from MAT.
 
-use super::input::{FormatArg, MatArgs};
+use super::input::{CsvArg, FormatArg, MatArgs};
 use super::CmdResult;
 use avc_ident::import::{read_data, write_data, Data, Format};
 use avc_ident::uff::Encoding;
@@ -19,6 +19,8 @@ pub struct Args {
     output: PathBuf,
     #[command(flatten)]
     format: FormatArg,
+    #[command(flatten)]
+    csv: CsvArg,
     /// Output format: auto, csv, uff.
     #[arg(long, default_value = "auto")]
     to: Format,
@@ -30,7 +32,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> CmdResult {
-    let data = read_data(&a.input, a.format.format, &a.mat.options())?;
+    let data = read_data(&a.input, a.format.format, &a.csv.record_options(&a.mat))?;
     let encoding = if a.binary {
         Encoding::Binary
     } else {

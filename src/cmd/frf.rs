@@ -1,6 +1,6 @@
 //! `avc frf`: time records -> FRF (Welch H1/H2 with coherence, or the Local Polynomial Method).
 
-use super::input::{FormatArg, MatArgs};
+use super::input::{CsvArg, FormatArg, MatArgs};
 use super::CmdResult;
 use avc_ident::frf::write_frf;
 use avc_ident::import::read_record;
@@ -27,6 +27,8 @@ pub struct Args {
     input: PathBuf,
     #[command(flatten)]
     format: FormatArg,
+    #[command(flatten)]
+    csv: CsvArg,
     #[command(flatten)]
     mat: MatArgs,
     /// Excitation channels (comma-separated), the FRF inputs.
@@ -104,7 +106,7 @@ impl std::str::FromStr for EstimatorArg {
 
 pub fn run(a: Args) -> CmdResult {
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.input])?;
-    let rec = read_record(&a.input, a.format.format, &a.mat.options())?;
+    let rec = read_record(&a.input, a.format.format, &a.csv.record_options(&a.mat))?;
     match a.estimator {
         EstimatorArg::Welch(estimator) => welch(&a, &rec, estimator),
         EstimatorArg::Lpm => lpm(&a, &rec),

@@ -1,6 +1,6 @@
 //! `avc identify`: a state-space model from an FRF by frequency-domain subspace identification.
 
-use super::input::FormatArg;
+use super::input::{CsvArg, FormatArg};
 use super::CmdResult;
 use avc_ident::frf::Frf;
 use avc_ident::identify::{coherence_weights, identify, Target};
@@ -31,6 +31,8 @@ pub struct Args {
     frf: PathBuf,
     #[command(flatten)]
     format: FormatArg,
+    #[command(flatten)]
+    csv: CsvArg,
     /// Model order, or `auto` (largest singular-value gap below rel. 0.1 of sigma_1).
     #[arg(long, value_parser = parse_order)]
     order: Order,
@@ -285,7 +287,7 @@ fn print_summary(id: &Identified, model: &StateSpace, fit: &FitReport, frf: &Frf
 
 pub fn run(a: Args) -> CmdResult {
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.frf])?;
-    let frf = selected(&a, read_frf(&a.frf, a.format.format)?)?;
+    let frf = selected(&a, read_frf(&a.frf, a.format.format, a.csv.delimiter)?)?;
     for w in frf.coherence_warnings() {
         println!("warning: {}: {w}", a.frf.display());
     }

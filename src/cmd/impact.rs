@@ -1,7 +1,7 @@
 //! `avc impact`: a hammer test -> FRF (one record per hit, force and exponential windows, clipped
 //! and double hits rejected).
 
-use super::input::{FormatArg, MatArgs};
+use super::input::{CsvArg, FormatArg, MatArgs};
 use super::CmdResult;
 use avc_ident::frf::write_frf;
 use avc_ident::impact::{impact_frf, ImpactConfig};
@@ -24,6 +24,8 @@ pub struct Args {
     input: PathBuf,
     #[command(flatten)]
     format: FormatArg,
+    #[command(flatten)]
+    csv: CsvArg,
     #[command(flatten)]
     mat: MatArgs,
     /// The force (hammer) channel.
@@ -67,7 +69,7 @@ pub struct Args {
 
 pub fn run(a: Args) -> CmdResult {
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.input])?;
-    let rec = read_record(&a.input, a.format.format, &a.mat.options())?;
+    let rec = read_record(&a.input, a.format.format, &a.csv.record_options(&a.mat))?;
     let config = ImpactConfig {
         pretrigger: a.pretrigger,
         force_window: a.force_window,

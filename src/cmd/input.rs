@@ -1,7 +1,8 @@
 //! The input-file arguments shared by the commands that read measurements (`avc frf`,
-//! `identify`, `analyze`, `convert`): the format, and how to read a MAT numeric matrix.
+//! `identify`, `analyze`, `convert`): the format, the CSV delimiter, and how to read a MAT
+//! numeric matrix.
 
-use avc_ident::import::{Format, RecordOptions};
+use avc_ident::import::{Delimiter, Format, RecordOptions};
 
 /// `--format`: the input format, by extension unless given.
 #[derive(clap::Args, Clone, Copy, Debug)]
@@ -9,6 +10,25 @@ pub struct FormatArg {
     /// Input format: auto (by extension: .csv, .uff/.unv, .mat), csv, uff or mat.
     #[arg(long, default_value = "auto")]
     pub format: Format,
+}
+
+/// `--delimiter`: the CSV field separator.
+#[derive(clap::Args, Clone, Copy, Debug)]
+pub struct CsvArg {
+    /// CSV field separator: auto (detected from the header row), comma, tab or semicolon.
+    /// Quoted fields are read either way; decimal commas are refused with a hint.
+    #[arg(long, default_value = "auto")]
+    pub delimiter: Delimiter,
+}
+
+impl CsvArg {
+    /// The record reader's options: this delimiter and the MAT settings.
+    pub fn record_options(&self, mat: &MatArgs) -> RecordOptions {
+        RecordOptions {
+            delimiter: self.delimiter,
+            ..mat.options()
+        }
+    }
 }
 
 /// How a time record is made of a MAT file (ignored for CSV and UFF).
@@ -32,6 +52,7 @@ impl MatArgs {
             variable: self.variable.clone(),
             time_column: self.time_column,
             fs_hz: self.fs,
+            ..RecordOptions::default()
         }
     }
 }

@@ -1,7 +1,7 @@
 //! `avc predict`: a design and measured FRFs -> the predicted closed loop (prediction.json and
 //! a figure), optionally the exact loop on the virtual rig's truth model.
 
-use super::input::FormatArg;
+use super::input::{CsvArg, FormatArg};
 use super::CmdResult;
 use avc_analysis::experiments::{BaselineSettings, ExperimentContext};
 use avc_analysis::predict::figure::prediction_figure;
@@ -43,6 +43,8 @@ pub struct Args {
     disturbance_frf: Option<PathBuf>,
     #[command(flatten)]
     format: FormatArg,
+    #[command(flatten)]
+    csv: CsvArg,
     /// Also close the loop on the rig's truth model: the embedded default rig, or the given
     /// rig configuration TOML.
     #[arg(long, num_args = 0..=1, value_name = "RIG.toml")]
@@ -94,9 +96,9 @@ fn with_path<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> String + '_ {
 
 pub fn run(a: Args) -> CmdResult {
     let design = read_design(&a.design)?;
-    let plant = read_frf(&a.frf, a.format.format).map_err(with_path(&a.frf))?;
+    let plant = read_frf(&a.frf, a.format.format, a.csv.delimiter).map_err(with_path(&a.frf))?;
     let dist = match &a.disturbance_frf {
-        Some(p) => Some(read_frf(p, a.format.format).map_err(with_path(p))?),
+        Some(p) => Some(read_frf(p, a.format.format, a.csv.delimiter).map_err(with_path(p))?),
         None => None,
     };
     let rig = match &a.rig {

@@ -1,7 +1,7 @@
 //! `avc report`: the scenario figures of a runs directory (simulated or recorded), or the
 //! figures of the numbers in a RESULTS.json of `avc analyze`.
 
-use super::input::{FormatArg, MatArgs};
+use super::input::{CsvArg, FormatArg, MatArgs};
 use super::CmdResult;
 use avc_analysis::evaluate::read_results;
 use avc_analysis::evaluate::AnalyzeSettings;
@@ -28,6 +28,8 @@ pub struct Args {
     runs: PathBuf,
     #[command(flatten)]
     format: FormatArg,
+    #[command(flatten)]
+    csv: CsvArg,
     #[command(flatten)]
     mat: MatArgs,
     /// Time window of the time-domain figures, `START:END` in seconds (default: for the runs of
@@ -64,7 +66,7 @@ pub fn run(a: Args) -> CmdResult {
     if a.runs.is_file() {
         return report_results(&a);
     }
-    let set = read_runs(&a.runs, a.format.format, &a.mat.options())?;
+    let set = read_runs(&a.runs, a.format.format, &a.csv.record_options(&a.mat))?;
     if a.out == a.runs {
         return Err(format!(
             "{}: the output directory is the runs directory",

@@ -1,7 +1,7 @@
 //! `avc tune`: measured FRFs -> a repetitive-MPC design searched for the largest attenuation of
 //! the target modes under a bounded amplification (analysis::tune).
 
-use super::input::FormatArg;
+use super::input::{CsvArg, FormatArg};
 use super::CmdResult;
 use avc_analysis::predict::figure::prediction_figure;
 use avc_analysis::predict::{predict_design, MeasuredLoop, PredictSettings};
@@ -40,6 +40,8 @@ pub struct Args {
     disturbance_frf: PathBuf,
     #[command(flatten)]
     format: FormatArg,
+    #[command(flatten)]
+    csv: CsvArg,
     /// Base design settings (TOML, as `avc design --config`): units, constraints, horizon,
     /// Laguerre network, r_weight the search scales.
     #[arg(long)]
@@ -108,7 +110,9 @@ pub fn run(a: Args) -> CmdResult {
         amplification_db: a.max_amplification_db,
         margin: a.margin,
     };
-    let read = |p: &Path| read_frf(p, a.format.format).map_err(|e| format!("{}: {e}", p.display()));
+    let read = |p: &Path| {
+        read_frf(p, a.format.format, a.csv.delimiter).map_err(|e| format!("{}: {e}", p.display()))
+    };
     let plant = read(&a.plant_frf)?;
     let dist = read(&a.disturbance_frf)?;
     let base = match &a.config {

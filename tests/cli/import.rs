@@ -186,7 +186,8 @@ fn daisy_subframe_from_mat_to_modes_and_via_uff() {
     avc(&["convert", s(&frf), s(&uff), "--binary"]);
     assert_same_frf(
         &read_frf(&frf).unwrap(),
-        &avc_ident::import::read_frf(&uff, avc_ident::import::Format::Auto).unwrap(),
+        &avc_ident::import::read_frf(&uff, avc_ident::import::Format::Auto, Default::default())
+            .unwrap(),
         0.0,
     );
     let model_uff = dir.join("daisy_uff.json");

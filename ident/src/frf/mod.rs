@@ -16,7 +16,7 @@
 //! [`frf_to_csv`] writes the re/im form with shortest round-trip decimals.
 
 use crate::fsio::WriteError;
-use crate::table::{push_f64, Table, TableError};
+use crate::table::{push_f64, Delimiter, Table, TableError};
 use faer::Mat;
 use num_complex::Complex64;
 use std::path::{Path, PathBuf};
@@ -432,9 +432,14 @@ struct PairColumns {
     std: Option<usize>,
 }
 
-/// Parse FRF CSV text; `path` is used in error messages only.
+/// Parse FRF CSV text, detecting the delimiter; `path` is used in error messages only.
 pub fn parse_frf(text: &str, path: &Path) -> Result<Frf, FrfFileError> {
-    let t = Table::parse(text).map_err(|source| FrfFileError::Syntax {
+    parse_frf_with(text, path, Delimiter::Auto)
+}
+
+/// Parse FRF CSV text with fields separated by `delimiter` ([`crate::table`]).
+pub fn parse_frf_with(text: &str, path: &Path, delimiter: Delimiter) -> Result<Frf, FrfFileError> {
+    let t = Table::parse_with(text, delimiter).map_err(|source| FrfFileError::Syntax {
         path: path.to_path_buf(),
         source,
     })?;

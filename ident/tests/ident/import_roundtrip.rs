@@ -75,7 +75,7 @@ fn frf_csv_uff_round_trips() {
             let uff = tmp(&format!("a_{enc:?}.uff"));
             let d = read_data(&csv, Format::Auto, &RecordOptions::default()).unwrap();
             write_data(&d, &uff, Format::Auto, enc, &[&csv]).unwrap();
-            let b = read_frf(&uff, Format::Auto).unwrap();
+            let b = read_frf(&uff, Format::Auto, Default::default()).unwrap();
             assert_eq!(b.outputs(), a.outputs());
             assert_eq!(b.inputs(), a.inputs());
             let e = max_rel(&a, &b);
@@ -149,7 +149,12 @@ fn real_uff_time_record_and_frf_refusal() {
     .unwrap();
     assert_eq!(m.names(), ["1Z", "2Z", "3Z", "1Z_2"]);
     assert!((m.fs_hz() - 3200.0).abs() < 1e-9);
-    let e = read_frf(&data("uff/sample_dataset58_psd.uff"), Format::Auto).unwrap_err();
+    let e = read_frf(
+        &data("uff/sample_dataset58_psd.uff"),
+        Format::Auto,
+        Default::default(),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("no FRF"), "{e}");
 }
 
