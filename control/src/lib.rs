@@ -12,6 +12,7 @@
 //! - [`design_config`]: reading the design settings TOML ([`design::DesignConfig::read`]);
 //! - [`step_timing`]: the wall time of the MPC's online step (the figure `avc design` prints);
 //! - [`design_file`]: reading a design JSON back (rebuilt from its stored models, checked);
+//! - [`design_mat`]: a design as MAT variables for Simulink/dSPACE (controller state space, MPC data);
 //! - [`lqg`], [`pid`]: the baseline controllers of issue 7;
 //! - [`linear`]: every controller's unconstrained law as a discrete state-space `K(z)` and its
 //!   frequency response (closed-loop prediction);
@@ -26,6 +27,7 @@ pub mod controller;
 pub mod design;
 pub mod design_config;
 pub mod design_file;
+pub mod design_mat;
 pub mod internal_model;
 pub mod kalman;
 pub mod laguerre;

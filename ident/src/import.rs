@@ -1,11 +1,12 @@
 //! FRFs and time records from any supported file: CSV (ARCHITECTURE.md formats), UFF dataset 58
-//! (`.uff`, `.unv`; ASCII or binary) and MATLAB MAT v5 (`.mat`, time records only), chosen by
-//! extension ([`Format::Auto`]) or explicitly; and the matching writers for CSV and UFF.
+//! (`.uff`, `.unv`; ASCII or binary) and MATLAB MAT v5 (`.mat`: time records, and FRFs in the
+//! layout of [`mat::frf_to_mat`]), chosen by extension ([`Format::Auto`]) or explicitly; and the
+//! matching writers for CSV, UFF and (FRFs) MAT v5.
 //! Every output goes through [`crate::fsio::write_atomic`] and never replaces an input.
 
 use crate::frf::{self, Frf, FrfFileError};
 use crate::fsio::WriteError;
-use crate::mat::{self, MatError};
+use crate::mat::{self, MatError, MatWriteError};
 pub use crate::names::{channel_name, unique_names};
 use crate::record::{self, RecordFileError, TimeRecord};
 pub use crate::table::Delimiter;
@@ -61,6 +62,12 @@ pub enum ImportError {
     Mat(#[from] MatError),
     #[error(transparent)]
     Write(#[from] WriteError),
+    #[error("{path}: {source}")]
+    MatWrite {
+        path: PathBuf,
+        #[source]
+        source: MatWriteError,
+    },
     /// The file was read but does not hold what was asked for.
     #[error("{path}: {msg}")]
     Content { path: PathBuf, msg: String },
@@ -131,9 +138,15 @@ pub fn read_frf(path: &Path, format: Format, delimiter: Delimiter) -> Result<Frf
             let f = uff::read_uff(path)?;
             uff::frf_from_records(&f.records).map_err(content(path))
         }
-        _ => Err(content(path)(
-            "a MAT file holds time records here; FRFs are read from CSV or UFF".into(),
-        )),
+        _ => {
+            let f = mat::read_mat(path)?;
+            if !mat::holds_frf(&f) {
+                return Err(content(path)(
+                    "no FRF in this MAT file (variables `freq_hz` and `H` expected; time records are read by `avc frf`)".into(),
+                ));
+            }
+            mat::frf_from_mat(&f).map_err(content(path))
+        }
     }
 }
 
@@ -202,12 +215,20 @@ pub fn read_data(path: &Path, format: Format, opts: &RecordOptions) -> Result<Da
                 )))
             }
         }
-        _ => read_record(path, Format::Mat, opts).map(Data::Record),
+        _ => {
+            let f = mat::read_mat(path)?;
+            if mat::holds_frf(&f) {
+                mat::frf_from_mat(&f).map(Data::Frf)
+            } else {
+                mat::record_from_mat(&f, opts).map(Data::Record)
+            }
+            .map_err(content(path))
+        }
     }
 }
 
-/// Write `data` to `path` as CSV or UFF (by `format` or extension; `encoding` for UFF, double
-/// precision), refusing to replace any of `inputs`.
+/// Write `data` to `path` as CSV, UFF (by `format` or extension; `encoding` for UFF, double
+/// precision) or, for an FRF, MAT v5 ([`mat::frf_to_mat`]), refusing to replace any of `inputs`.
 pub fn write_data(
     data: &Data,
     path: &Path,
@@ -226,6 +247,15 @@ pub fn write_data(
             };
             Ok(uff::write_uff(path, &records, encoding)?)
         }
-        _ => Err(content(path)("MAT files are read, not written".into())),
+        // MAT (resolve gives no `Auto`).
+        (_, Data::Frf(f)) => {
+            mat::write_mat(path, &mat::frf_to_mat(f)).map_err(|source| ImportError::MatWrite {
+                path: path.to_path_buf(),
+                source,
+            })
+        }
+        (_, Data::Record(_)) => Err(content(path)(
+            "time records are written as CSV or UFF; MAT files are written for FRFs".into(),
+        )),
     }
 }

@@ -1,4 +1,5 @@
-//! MATLAB MAT-file level 5 (v5, v6, v7) reader: numeric, char, struct and cell arrays.
+//! MATLAB MAT-file level 5 (v5, v6, v7) reader: numeric, char, struct and cell arrays; the
+//! writer is [`mat_to_bytes`] / [`write_mat`], the FRF layout [`frf_to_mat`] / [`frf_from_mat`].
 //!
 //! Layout (MathWorks, "MAT-File Format", 2013): a 128-byte header (116 bytes of text, 8 bytes
 //! of subsystem offset, version 0x0100, endian indicator `IM` little / `MI` big), then data
@@ -15,10 +16,14 @@
 //! checked against the bytes present, the inflated size is capped, and nesting is limited, so a
 //! hostile file neither exhausts memory nor the stack.
 
+mod frf;
 mod record;
+mod write;
 
+pub use frf::{frf_from_mat, frf_to_mat, holds_frf};
 pub use record::record_from_mat;
 use std::path::{Path, PathBuf};
+pub use write::{mat_to_bytes, write_mat, MatWriteError};
 
 /// What went wrong reading a MAT file; always names the file, with a byte offset where it applies.
 #[derive(Debug, thiserror::Error)]
@@ -87,6 +92,41 @@ pub enum MatValue {
 }
 
 impl MatValue {
+    /// A real `double` array of `dims` (column-major `re`).
+    pub fn real(dims: Vec<usize>, re: Vec<f64>) -> MatValue {
+        MatValue::Numeric {
+            class: NumericClass::Double,
+            dims,
+            re,
+            im: None,
+        }
+    }
+
+    /// A real `double` matrix.
+    pub fn matrix(m: &faer::Mat<f64>) -> MatValue {
+        let (r, c) = (m.nrows(), m.ncols());
+        let re = (0..c)
+            .flat_map(|j| (0..r).map(move |i| m[(i, j)]))
+            .collect();
+        MatValue::real(vec![r, c], re)
+    }
+
+    /// A `1 x n` char array.
+    pub fn text(s: &str) -> MatValue {
+        MatValue::Char {
+            dims: vec![1, s.encode_utf16().count()],
+            text: s.to_string(),
+        }
+    }
+
+    /// A `1 x n` cell array of char arrays (channel names).
+    pub fn names(v: &[String]) -> MatValue {
+        MatValue::Cell {
+            dims: vec![1, v.len()],
+            items: v.iter().map(|s| MatValue::text(s)).collect(),
+        }
+    }
+
     /// Field `name` of struct element `index`.
     pub fn field(&self, index: usize, name: &str) -> Option<&MatValue> {
         match self {

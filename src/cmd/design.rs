@@ -2,8 +2,10 @@
 
 use super::CmdResult;
 use avc_control::design::{DesignConfig, RepetitiveDesign};
+use avc_control::design_mat::design_to_mat;
 use avc_control::step_timing::time_mpc_steps;
 use avc_ident::fsio::{ensure_not_input, write_atomic};
+use avc_ident::mat::write_mat;
 use avc_ident::model_io::read_model;
 use std::path::PathBuf;
 
@@ -30,6 +32,11 @@ pub struct Args {
     /// Output design JSON.
     #[arg(short, long)]
     out: PathBuf,
+    /// Also write the controller as MAT v5 for Simulink/dSPACE: the unconstrained K(z) as
+    /// A, B, C, D, ts and the MPC's gain, observer and constraint data (as `avc convert
+    /// DESIGN.json OUT.mat`).
+    #[arg(long)]
+    mat: Option<PathBuf>,
     /// Controller steps timed for the real-time figure.
     #[arg(long, default_value_t = 10_000)]
     timing_steps: usize,
@@ -41,6 +48,9 @@ pub fn run(a: Args) -> CmdResult {
         inputs.push(c.as_path());
     }
     ensure_not_input(&a.out, &inputs)?;
+    if let Some(m) = &a.mat {
+        ensure_not_input(m, &inputs)?;
+    }
     let config = match &a.config {
         Some(p) => DesignConfig::read(p)?,
         None => DesignConfig::default(),
@@ -61,6 +71,10 @@ pub fn run(a: Args) -> CmdResult {
     );
     write_atomic(&a.out, d.to_json().as_bytes())?;
     println!("wrote {}", a.out.display());
+    if let Some(m) = &a.mat {
+        write_mat(m, &design_to_mat(&d)?).map_err(|e| format!("{}: {e}", m.display()))?;
+        println!("wrote {}: controller state space and MPC data", m.display());
+    }
     Ok(())
 }
 

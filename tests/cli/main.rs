@@ -11,6 +11,7 @@ mod impact;
 mod import;
 mod lpm_refine;
 mod malformed_inputs;
+mod mat_out;
 mod models;
 mod paper_current;
 mod predict;

@@ -591,7 +591,8 @@ fn identify_refuses_bad_frf_files_in_any_format() {
     let time = uff58(1, R7, DATA);
     let coh_only = uff58(6, R7, DATA);
     let good = good_uff();
-    let cases: [(&str, &str, &[u8], &str); 5] = [
+    let record_mat = mat_matrix();
+    let cases: [(&str, &str, &[u8], &str); 6] = [
         ("identify_uff_time_only", "h.uff", time.as_bytes(), "FRF"),
         (
             "identify_uff_coherence_only",
@@ -605,7 +606,8 @@ fn identify_refuses_bad_frf_files_in_any_format() {
             &good.as_bytes()[..good.len() - 7],
             "no closing",
         ),
-        ("identify_mat", "h.mat", b"MATLAB 5.0", "CSV or UFF"),
+        ("identify_mat", "h.mat", b"MATLAB 5.0", "128-byte header"),
+        ("identify_mat_record", "h.mat", &record_mat, "no FRF"),
         (
             "identify_unknown_extension",
             "h.frf",

@@ -95,3 +95,115 @@ fn refuses_v73_v4_truncation_and_bombs() {
     let e = parse_mat(&deep, p()).unwrap_err().to_string();
     assert!(e.contains("nested deeper"), "{e}");
 }
+
+fn num(dims: Vec<usize>, re: Vec<f64>, im: Option<Vec<f64>>) -> MatValue {
+    MatValue::Numeric {
+        class: NumericClass::Double,
+        dims,
+        re,
+        im,
+    }
+}
+
+fn text(s: &str) -> MatValue {
+    MatValue::Char {
+        dims: vec![1, s.chars().count()],
+        text: s.into(),
+    }
+}
+
+#[test]
+fn written_files_read_back_as_written() {
+    let f = MatFile {
+        variables: vec![
+            (
+                "m".into(),
+                num(vec![2, 3], vec![0.0, 3.0, 1.0, 4.0, 2.0, 5.0], None),
+            ),
+            (
+                "z".into(),
+                num(vec![1, 2, 1], vec![1.0, f64::NAN], Some(vec![-0.0, 1e-300])),
+            ),
+            ("empty".into(), num(vec![0, 0], vec![], None)),
+            ("c".into(), text("Ünïcode ok")),
+            (
+                "cell".into(),
+                MatValue::Cell {
+                    dims: vec![1, 2],
+                    items: vec![text("ldv"), num(vec![1, 1], vec![2.5], None)],
+                },
+            ),
+            (
+                "s".into(),
+                MatValue::Struct {
+                    dims: vec![1, 2],
+                    fields: vec!["Name".into(), "a_long_field_name".into()],
+                    elements: vec![
+                        vec![text("x"), num(vec![1, 1], vec![1.0], None)],
+                        vec![text("yy"), num(vec![0, 0], vec![], None)],
+                    ],
+                },
+            ),
+        ],
+    };
+    let bytes = mat_to_bytes(&f).unwrap();
+    assert_eq!(bytes.len() % 8, 0);
+    let back = parse_mat(&bytes, p()).unwrap();
+    // NaN != NaN: compare the bit patterns through the debug form.
+    assert_eq!(format!("{back:?}"), format!("{f:?}"));
+    let bad = |name: &str| MatFile {
+        variables: vec![(name.into(), num(vec![1, 1], vec![1.0], None))],
+    };
+    for name in ["", "1x", "a-b", &"x".repeat(64)] {
+        assert!(
+            matches!(mat_to_bytes(&bad(name)), Err(MatWriteError::BadName(_))),
+            "{name}"
+        );
+    }
+    let short = MatFile {
+        variables: vec![("x".into(), num(vec![2, 2], vec![1.0], None))],
+    };
+    assert!(matches!(
+        mat_to_bytes(&short),
+        Err(MatWriteError::Shape { .. })
+    ));
+}
+
+#[test]
+fn frf_round_trips_through_mat() {
+    use crate::frf::Frf;
+    use faer::Mat;
+    use num_complex::Complex64;
+    let (n, p_, m) = (4, 2, 3);
+    let h: Vec<Mat<Complex64>> = (0..n)
+        .map(|k| {
+            Mat::from_fn(p_, m, |i, j| {
+                Complex64::new(k as f64 + 0.1 * i as f64, j as f64 - 1.5)
+            })
+        })
+        .collect();
+    let coh: Vec<Mat<f64>> = (0..n)
+        .map(|k| Mat::from_fn(p_, m, |i, j| (k + i + j) as f64 / 10.0))
+        .collect();
+    let frf = Frf::new(
+        vec![0.0, 0.5, 1.0, 1.5],
+        vec!["ldv".into(), "acc".into()],
+        vec!["piezo1".into(), "piezo2".into(), "shaker".into()],
+        h,
+        Some(coh.clone()),
+    )
+    .unwrap()
+    .with_std(coh)
+    .unwrap();
+    let mat = frf_to_mat(&frf);
+    let back = parse_mat(&mat_to_bytes(&mat).unwrap(), p()).unwrap();
+    assert!(holds_frf(&back));
+    assert_eq!(back.get("H").unwrap().dims(), [4, 2, 3]);
+    // H(k, i, j), column-major: k fastest.
+    let (_, re, im) = numeric(back.get("H").unwrap());
+    assert_eq!(
+        (re[1 + 4 * (1 + 2 * 2)], im.unwrap()[4 * 2 * 2]),
+        (1.1, 0.5)
+    );
+    assert_eq!(frf_from_mat(&back).unwrap(), frf);
+}
