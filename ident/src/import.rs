@@ -1,4 +1,5 @@
-//! FRFs and time records from any supported file: CSV (ARCHITECTURE.md formats), UFF dataset 58
+//! FRFs and time records from any supported file: CSV (ARCHITECTURE.md formats), NI TDMS
+//! (`.tdms`, time records), UFF dataset 58
 //! (`.uff`, `.unv`; ASCII or binary) and MATLAB MAT v5 (`.mat`: time records, and FRFs in the
 //! layout of [`mat::frf_to_mat`]), chosen by extension ([`Format::Auto`]) or explicitly; and the
 //! matching writers for CSV, UFF and (FRFs) MAT v5.
@@ -10,6 +11,7 @@ use crate::mat::{self, MatError, MatWriteError};
 pub use crate::names::{channel_name, unique_names};
 use crate::record::{self, RecordFileError, TimeRecord};
 pub use crate::table::Delimiter;
+use crate::tdms::{self, TdmsError};
 use crate::uff::{self, Encoding, Precision, UffError};
 use std::path::{Path, PathBuf};
 
@@ -20,6 +22,7 @@ pub enum Format {
     Csv,
     Uff,
     Mat,
+    Tdms,
 }
 
 impl std::str::FromStr for Format {
@@ -30,7 +33,8 @@ impl std::str::FromStr for Format {
             "csv" => Ok(Format::Csv),
             "uff" | "unv" => Ok(Format::Uff),
             "mat" => Ok(Format::Mat),
-            _ => Err(format!("unknown format `{s}` (auto, csv, uff, mat)")),
+            "tdms" => Ok(Format::Tdms),
+            _ => Err(format!("unknown format `{s}` (auto, csv, uff, mat, tdms)")),
         }
     }
 }
@@ -41,11 +45,12 @@ impl std::str::FromStr for Format {
 pub struct RecordOptions {
     /// CSV: the field separator, detected from the header row by default.
     pub delimiter: Delimiter,
-    /// The variable to read; by default the only dSPACE struct or 2-D numeric matrix.
+    /// MAT: the variable to read, by default the only dSPACE struct or 2-D numeric matrix;
+    /// TDMS: the group to read, by default every numeric channel.
     pub variable: Option<String>,
     /// 1-based column holding the time in seconds.
     pub time_column: Option<usize>,
-    /// Sample rate in Hz when there is no time column.
+    /// Sample rate in Hz when there is no time column (MAT) or no `wf_increment` (TDMS).
     pub fs_hz: Option<f64>,
 }
 
@@ -61,6 +66,8 @@ pub enum ImportError {
     #[error(transparent)]
     Mat(#[from] MatError),
     #[error(transparent)]
+    Tdms(#[from] TdmsError),
+    #[error(transparent)]
     Write(#[from] WriteError),
     #[error("{path}: {source}")]
     MatWrite {
@@ -71,7 +78,7 @@ pub enum ImportError {
     /// The file was read but does not hold what was asked for.
     #[error("{path}: {msg}")]
     Content { path: PathBuf, msg: String },
-    #[error("{path}: cannot tell the format from the extension (.csv, .uff, .unv, .mat); give it explicitly")]
+    #[error("{path}: cannot tell the format from the extension (.csv, .uff, .unv, .mat, .tdms); give it explicitly")]
     UnknownExtension { path: PathBuf },
     #[error("{path}: cannot read: {source}")]
     Io {
@@ -93,6 +100,7 @@ pub fn resolve(path: &Path, format: Format) -> Result<Format, ImportError> {
         Some("csv") => Ok(Format::Csv),
         Some("uff") | Some("unv") => Ok(Format::Uff),
         Some("mat") => Ok(Format::Mat),
+        Some("tdms") => Ok(Format::Tdms),
         _ => Err(ImportError::UnknownExtension {
             path: path.to_path_buf(),
         }),
@@ -138,6 +146,9 @@ pub fn read_frf(path: &Path, format: Format, delimiter: Delimiter) -> Result<Frf
             let f = uff::read_uff(path)?;
             uff::frf_from_records(&f.records).map_err(content(path))
         }
+        Format::Tdms => Err(content(path)(
+            "a TDMS file holds time records; FRFs are read from CSV, UFF or MAT".into(),
+        )),
         _ => {
             let f = mat::read_mat(path)?;
             if !mat::holds_frf(&f) {
@@ -150,7 +161,7 @@ pub fn read_frf(path: &Path, format: Format, delimiter: Delimiter) -> Result<Frf
     }
 }
 
-/// Read a time record (CSV, UFF, or MAT with `opts`).
+/// Read a time record (CSV, UFF, TDMS or MAT with `opts`).
 pub fn read_record(
     path: &Path,
     format: Format,
@@ -165,6 +176,10 @@ pub fn read_record(
         Format::Uff => {
             let f = uff::read_uff(path)?;
             uff::record_from_records(&f.records).map_err(content(path))
+        }
+        Format::Tdms => {
+            let f = tdms::read_tdms(path)?;
+            tdms::record_from_tdms(&f, opts).map_err(content(path))
         }
         _ => {
             let f = mat::read_mat(path)?;
@@ -215,6 +230,7 @@ pub fn read_data(path: &Path, format: Format, opts: &RecordOptions) -> Result<Da
                 )))
             }
         }
+        Format::Tdms => read_record(path, Format::Tdms, opts).map(Data::Record),
         _ => {
             let f = mat::read_mat(path)?;
             if mat::holds_frf(&f) {
@@ -247,6 +263,9 @@ pub fn write_data(
             };
             Ok(uff::write_uff(path, &records, encoding)?)
         }
+        (Format::Tdms, _) => Err(content(path)(
+            "TDMS files are read, not written (write CSV, UFF or MAT)".into(),
+        )),
         // MAT (resolve gives no `Auto`).
         (_, Data::Frf(f)) => {
             mat::write_mat(path, &mat::frf_to_mat(f)).map_err(|source| ImportError::MatWrite {

@@ -17,7 +17,8 @@
 //! - [`lpm`]: the Local Polynomial Method, a leakage-free FRF and its noise variance;
 //! - [`table`]: the numeric CSV layer both files share;
 //! - [`uff`]: Universal File Format dataset 58 (ASCII and binary 58b), read and write;
-//! - [`mat`]: MATLAB MAT v5 reader (numeric, char, struct and cell arrays);
+//! - [`mat`]: MATLAB MAT v5 reader and writer (numeric, char, struct and cell arrays);
+//! - [`tdms`]: NI LabVIEW TDMS reader (groups, channels, properties, numeric raw data);
 //! - [`impact`]: hammer tests: one record per hit, force/exponential windows, overload and
 //!   double-hit rejection, H1/H2;
 //! - [`import`]: FRFs and time records from CSV, UFF or MAT files, by extension or format;
@@ -44,6 +45,7 @@ pub mod refine;
 pub mod spectral;
 pub mod subspace;
 pub mod table;
+pub mod tdms;
 pub mod uff;
 pub mod window;
 pub mod zeros;

@@ -1,6 +1,6 @@
 //! `avc frf`: time records -> FRF (Welch H1/H2 with coherence, or the Local Polynomial Method).
 
-use super::input::{CsvArg, FormatArg, MatArgs};
+use super::input::{record_channels, CsvArg, FormatArg, MatArgs};
 use super::CmdResult;
 use avc_ident::frf::write_frf;
 use avc_ident::import::read_record;
@@ -104,9 +104,11 @@ impl std::str::FromStr for EstimatorArg {
     }
 }
 
-pub fn run(a: Args) -> CmdResult {
+pub fn run(mut a: Args) -> CmdResult {
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.input])?;
     let rec = read_record(&a.input, a.format.format, &a.csv.record_options(&a.mat))?;
+    a.response = record_channels(&rec, &a.response);
+    a.excitation = record_channels(&rec, &a.excitation);
     match a.estimator {
         EstimatorArg::Welch(estimator) => welch(&a, &rec, estimator),
         EstimatorArg::Lpm => lpm(&a, &rec),

@@ -1,7 +1,7 @@
 //! `avc impact`: a hammer test -> FRF (one record per hit, force and exponential windows, clipped
 //! and double hits rejected).
 
-use super::input::{CsvArg, FormatArg, MatArgs};
+use super::input::{record_channels, CsvArg, FormatArg, MatArgs};
 use super::CmdResult;
 use avc_ident::frf::write_frf;
 use avc_ident::impact::{impact_frf, ImpactConfig};
@@ -67,9 +67,11 @@ pub struct Args {
     out: PathBuf,
 }
 
-pub fn run(a: Args) -> CmdResult {
+pub fn run(mut a: Args) -> CmdResult {
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.input])?;
     let rec = read_record(&a.input, a.format.format, &a.csv.record_options(&a.mat))?;
+    a.response = record_channels(&rec, &a.response);
+    a.excitation = record_channels(&rec, std::slice::from_ref(&a.excitation)).remove(0);
     let config = ImpactConfig {
         pretrigger: a.pretrigger,
         force_window: a.force_window,

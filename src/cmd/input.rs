@@ -2,12 +2,13 @@
 //! `identify`, `analyze`, `convert`): the format, the CSV delimiter, and how to read a MAT
 //! numeric matrix.
 
-use avc_ident::import::{Delimiter, Format, RecordOptions};
+use avc_ident::import::{channel_name, Delimiter, Format, RecordOptions};
+use avc_ident::record::TimeRecord;
 
 /// `--format`: the input format, by extension unless given.
 #[derive(clap::Args, Clone, Copy, Debug)]
 pub struct FormatArg {
-    /// Input format: auto (by extension: .csv, .uff/.unv, .mat), csv, uff or mat.
+    /// Input format: auto (by extension: .csv, .uff/.unv, .mat, .tdms), csv, uff, mat or tdms.
     #[arg(long, default_value = "auto")]
     pub format: Format,
 }
@@ -34,13 +35,15 @@ impl CsvArg {
 /// How a time record is made of a MAT file (ignored for CSV and UFF).
 #[derive(clap::Args, Clone, Debug)]
 pub struct MatArgs {
-    /// MAT: the variable to read (default: the only dSPACE struct or 2-D numeric matrix).
+    /// MAT: the variable to read (default: the only dSPACE struct or 2-D numeric matrix);
+    /// TDMS: the group whose channels make the record (default: every numeric channel).
     #[arg(long)]
     pub variable: Option<String>,
     /// MAT numeric matrix: 1-based column holding the time in seconds.
     #[arg(long)]
     pub time_column: Option<usize>,
-    /// MAT numeric matrix without a time column: the sample rate in Hz.
+    /// MAT numeric matrix without a time column, TDMS without `wf_increment`: the sample
+    /// rate in Hz.
     #[arg(long)]
     pub fs: Option<f64>,
 }
@@ -55,4 +58,25 @@ impl MatArgs {
             ..RecordOptions::default()
         }
     }
+}
+
+/// The record's names for channels given on the command line: a name as it is, and a TDMS
+/// `group/channel` as the record names it (`group_channel` when two groups share the channel
+/// name, else `channel`; `avc_ident::tdms::record_from_tdms`).
+pub fn record_channels(rec: &TimeRecord, wanted: &[String]) -> Vec<String> {
+    let has = |n: &str| rec.names().iter().any(|r| r == n);
+    wanted
+        .iter()
+        .map(|w| match w.rsplit_once('/') {
+            Some((_, channel)) if !has(w) => {
+                let joined = channel_name(w);
+                if has(&joined) {
+                    joined
+                } else {
+                    channel_name(channel)
+                }
+            }
+            _ => w.clone(),
+        })
+        .collect()
 }

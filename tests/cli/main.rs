@@ -18,3 +18,4 @@ mod predict;
 mod report;
 mod rig;
 mod simulate;
+mod tdms;
