@@ -2,6 +2,7 @@
 
 pub mod analyze;
 pub mod c2d;
+pub mod completions;
 pub mod convert;
 pub mod design;
 pub mod frf;

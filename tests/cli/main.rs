@@ -4,6 +4,7 @@
 mod analyze;
 #[path = "../common/mod.rs"]
 mod common;
+mod completions;
 mod dialects;
 mod frf;
 mod identify;
