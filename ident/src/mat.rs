@@ -11,13 +11,15 @@
 //! per-element, per-field matrices (struct), or one matrix per element (cell). Every element is
 //! stored column-major; numbers of every storage type are widened to `f64`.
 //!
-//! Version 7.3 files are HDF5 containers and are refused with a clear message. Sparse arrays,
+//! Version 7.3 files (HDF5 containers) are read by `v73` through a pure-Rust HDF5 reader:
+//! numeric and char arrays and 1 x 1 structs (see there). Sparse arrays,
 //! objects and function handles are reported as [`MatValue::Unsupported`]. Declared sizes are
 //! checked against the bytes present, the inflated size is capped, and nesting is limited, so a
 //! hostile file neither exhausts memory nor the stack.
 
 mod frf;
 mod record;
+mod v73;
 mod write;
 
 pub use frf::{frf_from_mat, frf_to_mat, holds_frf};
@@ -36,9 +38,8 @@ pub enum MatError {
     },
     #[error("{path}: not a MAT v5 file: {msg}")]
     NotMat { path: PathBuf, msg: String },
-    #[error(
-        "{path}: MATLAB v7.3 (HDF5) files are not supported; re-save with `save(file, '-v7')`"
-    )]
+    /// A v7.3 header without the HDF5 signature at byte 512.
+    #[error("{path}: a MATLAB v7.3 header without its HDF5 part at byte 512 (truncated?)")]
     V73 { path: PathBuf },
     #[error("{path}: byte {offset}: {msg}")]
     Malformed {
@@ -213,9 +214,7 @@ pub fn parse_mat(bytes: &[u8], path: &Path) -> Result<MatFile, MatError> {
         msg: msg.into(),
     };
     if bytes.len() >= 520 && &bytes[512..520] == b"\x89HDF\r\n\x1a\n" {
-        return Err(MatError::V73 {
-            path: path.to_path_buf(),
-        });
+        return v73::parse_v73(bytes, path);
     }
     if bytes.len() < 128 {
         return Err(not_mat("shorter than the 128-byte header"));

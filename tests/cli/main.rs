@@ -13,6 +13,7 @@ mod import;
 mod lpm_refine;
 mod malformed_inputs;
 mod mat_out;
+mod mat_v73;
 mod models;
 mod paper_current;
 mod predict;

@@ -63,9 +63,12 @@ fn refuses_v73_v4_truncation_and_bombs() {
     let mut h5 = vec![0u8; 600];
     h5[..19].copy_from_slice(b"MATLAB 7.3 MAT-file");
     h5[512..520].copy_from_slice(b"\x89HDF\r\n\x1a\n");
+    // An HDF5 signature and nothing behind it.
     let e = parse_mat(&h5, p()).unwrap_err();
+    assert!(matches!(e, MatError::Malformed { .. }), "{e}");
+    assert!(e.to_string().contains("v7.3"), "{e}");
+    let e = parse_mat(&h5[..300], p()).unwrap_err();
     assert!(matches!(e, MatError::V73 { .. }), "{e}");
-    assert!(e.to_string().contains("-v7"));
     let e = parse_mat(&[0u8; 200], p()).unwrap_err();
     assert!(matches!(e, MatError::NotMat { .. }), "{e}");
     let good = data("mixed_v5.mat");
@@ -206,4 +209,26 @@ fn frf_round_trips_through_mat() {
         (1.1, 0.5)
     );
     assert_eq!(frf_from_mat(&back).unwrap(), frf);
+}
+
+#[test]
+fn v73_matrix_and_struct_written_by_h5py() {
+    let f = parse_mat(&data("rec_v73.mat"), p()).unwrap();
+    let (dims, re, _) = numeric(f.get("rec").unwrap());
+    assert_eq!(dims, [2048, 3]); // MATLAB's n x 3: the HDF5 3 x n reversed
+    assert_eq!((re[1], re[2047]), (1.0 / 2048.0, 2047.0 / 2048.0)); // the time column
+    let info = f.get("info").unwrap();
+    assert_eq!(info.field(0, "unit").unwrap().as_text(), Some("m/s"));
+    assert_eq!(numeric(info.field(0, "fs").unwrap()).1, [2048.0]);
+    let rec = record_from_mat(
+        &f,
+        &crate::import::RecordOptions {
+            variable: Some("rec".into()),
+            time_column: Some(1),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(rec.names(), ["col2", "col3"]);
+    assert!((rec.fs_hz() - 2048.0).abs() < 1e-9);
 }

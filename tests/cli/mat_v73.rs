@@ -1,0 +1,77 @@
+//! MATLAB v7.3 (HDF5) records through `avc frf`: the H1 of a numeric matrix with a time column
+//! equals scipy's on the same file (h5py); malformed v7.3 files exit 2 without output.
+
+use crate::common::{arg, assert_refused, avc, root, scratch};
+use std::path::PathBuf;
+
+fn mat(name: &str) -> PathBuf {
+    root().join("ident/tests/data/mat").join(name)
+}
+
+#[test]
+fn frf_of_a_v73_matrix_equals_scipy_h1() {
+    let dir = scratch("mat_v73", "h1");
+    let out = dir.join("frf.csv");
+    let run = avc(&[
+        "frf",
+        "--input",
+        arg(&mat("rec_v73.mat")),
+        "--variable",
+        "rec",
+        "--time-column",
+        "1",
+        "--excitation",
+        "col2",
+        "--response",
+        "col3",
+        "--nperseg",
+        "256",
+        "-o",
+        arg(&out),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let worst = crate::tdms::h1_difference(&out, &mat("rec_v73_h1.csv"));
+    assert!(
+        worst < 1e-9,
+        "largest difference {worst:e} of the largest |H1|"
+    );
+}
+
+#[test]
+fn malformed_v73_files_exit_2_without_output() {
+    let dir = scratch("mat_v73", "malformed");
+    let good = std::fs::read(mat("rec_v73.mat")).unwrap();
+    let mut corrupt = good.clone();
+    for b in &mut corrupt[600..2000] {
+        *b ^= 0x5A;
+    }
+    for (name, bytes) in [("truncated", good[..3000].to_vec()), ("corrupt", corrupt)] {
+        let input = dir.join(format!("{name}.mat"));
+        std::fs::write(&input, bytes).unwrap();
+        let out = dir.join(format!("{name}.csv"));
+        std::fs::write(&out, b"earlier").unwrap();
+        let run = avc(&[
+            "frf",
+            "--input",
+            arg(&input),
+            "--time-column",
+            "1",
+            "--excitation",
+            "col2",
+            "--response",
+            "col3",
+            "-o",
+            arg(&out),
+        ]);
+        assert_refused(&run, &[&format!("{name}.mat")]);
+        assert_eq!(
+            std::fs::read(&out).unwrap(),
+            b"earlier",
+            "{name}: output touched"
+        );
+    }
+}
