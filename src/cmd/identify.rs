@@ -2,6 +2,7 @@
 
 use super::input::{CsvArg, FormatArg};
 use super::CmdResult;
+use avc_analysis::report::{write_fit_figures, FitInputs};
 use avc_ident::frf::Frf;
 use avc_ident::identify::{coherence_weights, identify, Target};
 use avc_ident::import::read_frf;
@@ -83,6 +84,10 @@ pub struct Args {
     /// Output model JSON.
     #[arg(short, long)]
     out: PathBuf,
+    /// Also draw the fit into this directory: measured vs model FRF per channel (magnitude and
+    /// phase), coherence, singular values with the chosen order (PNG + SVG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -355,5 +360,17 @@ pub fn run(a: Args) -> CmdResult {
     );
     write_model(&model, &a.out, Some(&desc))?;
     println!("wrote {}", a.out.display());
+    if let Some(dir) = &a.plot {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let source = a.frf.display().to_string();
+        let what = FitInputs {
+            model: Some(&model),
+            singular_values: Some((&id.singular_values, id.order)),
+            source: &source,
+        };
+        for f in write_fit_figures(&frf, &what, dir)? {
+            println!("wrote {}", f.display());
+        }
+    }
     Ok(())
 }

@@ -5,8 +5,12 @@ use super::input::{CsvArg, FormatArg, MatArgs};
 use super::CmdResult;
 use avc_analysis::evaluate::read_results;
 use avc_analysis::evaluate::AnalyzeSettings;
-use avc_analysis::report::{default_window, write_report, write_results_figures};
+use avc_analysis::report::{
+    default_window, write_fit_figures, write_report, write_results_figures, FitInputs,
+};
 use avc_analysis::runs::read_runs;
+use avc_ident::import::read_frf;
+use avc_ident::model_io::read_model;
 use std::path::PathBuf;
 
 /// Draw the figures of one scenario's runs: output, applied voltages (with the limit),
@@ -18,14 +22,21 @@ use std::path::PathBuf;
 /// numbers support: attenuation per mode per controller, output RMS over the open loop, time at
 /// the limit and largest |u| per actuator.
 ///
+/// Given an FRF file, draw it (magnitude, phase, coherence), against `--model` when given.
+///
 /// Examples: `avc report runs/pulse -o report/pulse --window 0.3:2`,
-/// `avc report results/pulse.json -o report/pulse-results`
+/// `avc report results/pulse.json -o report/pulse-results`,
+/// `avc report plant_frf.csv --model plant.json -o report/plant`
 #[derive(clap::Args)]
 pub struct Args {
     /// Runs directory: `manifest.json` and one time record per controller, `<controller>.csv`,
     /// `.uff`, `.unv` or `.mat` (whichever exists; only one may); or a RESULTS.json file of
-    /// `avc analyze`.
+    /// `avc analyze`; or an FRF (.csv, .uff, .mat): its measured FRF and coherence, against
+    /// `--model` when given.
     runs: PathBuf,
+    /// With an FRF: the model (JSON) drawn against it.
+    #[arg(long)]
+    model: Option<PathBuf>,
     #[command(flatten)]
     format: FormatArg,
     #[command(flatten)]
@@ -63,6 +74,16 @@ fn parse_window(s: &str) -> Result<(f64, f64), String> {
 }
 
 pub fn run(a: Args) -> CmdResult {
+    let is_json = a
+        .runs
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if a.runs.is_file() && !is_json {
+        return report_frf(&a);
+    }
+    if a.model.is_some() {
+        return Err(format!("{}: --model applies to an FRF file", a.runs.display()).into());
+    }
     if a.runs.is_file() {
         return report_results(&a);
     }
@@ -110,6 +131,24 @@ fn report_results(a: &Args) -> CmdResult {
     let files = write_results_figures(&results, &a.out)
         .map_err(|e| format!("{}: {e}", a.runs.display()))?;
     print_written(&files);
+    Ok(())
+}
+
+/// The figures of an FRF file, against a model when given.
+fn report_frf(a: &Args) -> CmdResult {
+    let frf = read_frf(&a.runs, a.format.format, a.csv.delimiter)?;
+    let model = a.model.as_deref().map(read_model).transpose()?;
+    let mut inputs = vec![a.runs.as_path()];
+    inputs.extend(a.model.as_deref());
+    avc_ident::fsio::ensure_not_input(&a.out, &inputs)?;
+    std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
+    let source = a.runs.display().to_string();
+    let what = FitInputs {
+        model: model.as_ref(),
+        singular_values: None,
+        source: &source,
+    };
+    print_written(&write_fit_figures(&frf, &what, &a.out)?);
     Ok(())
 }
 

@@ -163,3 +163,51 @@ fn bad_input_exits_2() {
         "increas",
     );
 }
+
+#[test]
+fn plot_draws_the_fit_and_report_draws_an_frf() {
+    let dir = crate::common::scratch("identify", "plot");
+    let frf = crate::common::root().join("datasets/rig/plant_frf.csv");
+    let model = dir.join("m.json");
+    let plots = dir.join("fit");
+    let (code, stdout, stderr) = avc(&[
+        "identify",
+        "--frf",
+        frf.to_str().unwrap(),
+        "--order",
+        "6",
+        "--fmax",
+        "250",
+        "--d-zero",
+        "-o",
+        model.to_str().unwrap(),
+        "--plot",
+        plots.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    for stem in ["fit_frf", "fit_coherence", "singular_values"] {
+        for ext in ["png", "svg"] {
+            let f = plots.join(format!("{stem}.{ext}"));
+            assert!(
+                std::fs::metadata(&f).unwrap().len() > 1000,
+                "{}",
+                f.display()
+            );
+            assert!(stdout.contains(&f.display().to_string()));
+        }
+    }
+    let svg = std::fs::read_to_string(plots.join("fit_frf.svg")).unwrap();
+    assert!(svg.contains("ldv / shaker") && svg.contains("model"));
+    let report = dir.join("report");
+    let (code, _, stderr) = avc(&[
+        "report",
+        frf.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "-o",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(report.join("fit_frf.png").exists() && report.join("fit_coherence.png").exists());
+    assert!(!report.join("singular_values.png").exists());
+}

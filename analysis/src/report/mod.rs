@@ -11,8 +11,10 @@
 //! - [`traces`]: labels, styles, windows of the runs' channels;
 //! - [`windows`]: the time windows of the paper's scenarios;
 //! - [`time_figures`], [`frf_figures`]: the figures of one run set;
-//! - [`results_figures`]: the bar charts of a RESULTS.json of `avc analyze`.
+//! - [`results_figures`]: the bar charts of a RESULTS.json of `avc analyze`;
+//! - [`fit_figures`]: the measured FRF against an identified model (`avc identify --plot`).
 
+pub mod fit_figures;
 pub mod frf_figures;
 pub mod results_figures;
 mod save;
@@ -22,6 +24,7 @@ pub mod time_figures;
 pub mod traces;
 pub mod windows;
 
+pub use fit_figures::{write_fit_figures, FitInputs};
 pub use frf_figures::{
     closed_loop_coherence_figure, closed_loop_frf_figure, controller_frf_figure,
     CONTROLLER_FRF_MIN_COHERENCE, FMIN_HZ,
