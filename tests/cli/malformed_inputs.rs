@@ -302,7 +302,8 @@ fn mat_files() {
     h5[..19].copy_from_slice(b"MATLAB 7.3 MAT-file");
     h5[512..520].copy_from_slice(b"\x89HDF\r\n\x1a\n");
     let e = convert("mat_v73", "h.mat", &h5, "o.csv");
-    assert!(e.contains("v7.3") && e.contains("-v7"), "{e}");
+    // An HDF5 signature and no HDF5 file behind it.
+    assert!(e.contains("v7.3 (HDF5)") && e.contains("byte 512"), "{e}");
     let e = convert("mat_v4", "v4.mat", &[0u8; 300], "o.csv");
     assert!(e.contains("MAT v4"), "{e}");
     let mut bad = mat_header(b"XX");
