@@ -13,6 +13,7 @@
 //! - [`design_config`]: reading the design settings TOML ([`design::DesignConfig::read`]);
 //! - [`step_timing`]: the wall time of the MPC's online step (the figure `avc design` prints);
 //! - [`design_file`]: reading a design JSON back (rebuilt from its stored models, checked);
+//! - [`design_mat`]: a design as MAT variables for Simulink/dSPACE (controller state space, MPC data);
 //! - [`lqg`], [`pid`]: the baseline controllers of issue 7;
 //! - [`measurement`]: the measurement check every controller applies to each sample (issue 17);
 //! - [`linear`]: every controller's unconstrained law as a discrete state-space `K(z)` and its
@@ -28,6 +29,7 @@ pub mod controller;
 pub mod design;
 pub mod design_config;
 pub mod design_file;
+pub mod design_mat;
 pub mod gramian;
 pub mod internal_model;
 pub mod kalman;

@@ -18,7 +18,8 @@
 //! - [`periodic`]: the FRF of periodic (multisine) excitation, its noise from the period spread;
 //! - [`table`]: the numeric CSV layer both files share;
 //! - [`uff`]: Universal File Format dataset 58 (ASCII and binary 58b), read and write;
-//! - [`mat`]: MATLAB MAT v5 reader (numeric, char, struct and cell arrays);
+//! - [`mat`]: MATLAB MAT v5 reader and writer (numeric, char, struct and cell arrays);
+//! - [`tdms`]: NI LabVIEW TDMS reader (groups, channels, properties, numeric raw data);
 //! - [`impact`]: hammer tests: one record per hit, force/exponential windows, overload and
 //!   double-hit rejection, H1/H2;
 //! - [`import`]: FRFs and time records from CSV, UFF or MAT files, by extension or format;
@@ -47,6 +48,7 @@ pub mod refine;
 pub mod spectral;
 pub mod subspace;
 pub mod table;
+pub mod tdms;
 #[cfg(test)]
 mod test_filters;
 pub mod uff;

@@ -1,4 +1,5 @@
-//! MATLAB MAT-file level 5 (v5, v6, v7) reader: numeric, char, struct and cell arrays.
+//! MATLAB MAT-file level 5 (v5, v6, v7) reader: numeric, char, struct and cell arrays; the
+//! writer is [`mat_to_bytes`] / [`write_mat`], the FRF layout [`frf_to_mat`] / [`frf_from_mat`].
 //!
 //! Layout (MathWorks, "MAT-File Format", 2013): a 128-byte header (116 bytes of text, 8 bytes
 //! of subsystem offset, version 0x0100, endian indicator `IM` little / `MI` big), then data
@@ -10,15 +11,21 @@
 //! per-element, per-field matrices (struct), or one matrix per element (cell). Every element is
 //! stored column-major; numbers of every storage type are widened to `f64`.
 //!
-//! Version 7.3 files are HDF5 containers and are refused with a clear message. Sparse arrays,
+//! Version 7.3 files (HDF5 containers) are read by `v73` through a pure-Rust HDF5 reader:
+//! numeric and char arrays and 1 x 1 structs (see there). Sparse arrays,
 //! objects and function handles are reported as [`MatValue::Unsupported`]. Declared sizes are
 //! checked against the bytes present, the inflated size is capped, and nesting is limited, so a
 //! hostile file neither exhausts memory nor the stack.
 
+mod frf;
 mod record;
+mod v73;
+mod write;
 
+pub use frf::{frf_from_mat, frf_to_mat, holds_frf};
 pub use record::record_from_mat;
 use std::path::{Path, PathBuf};
+pub use write::{mat_to_bytes, write_mat, MatWriteError};
 
 /// What went wrong reading a MAT file; always names the file, with a byte offset where it applies.
 #[derive(Debug, thiserror::Error)]
@@ -31,9 +38,8 @@ pub enum MatError {
     },
     #[error("{path}: not a MAT v5 file: {msg}")]
     NotMat { path: PathBuf, msg: String },
-    #[error(
-        "{path}: MATLAB v7.3 (HDF5) files are not supported; re-save with `save(file, '-v7')`"
-    )]
+    /// A v7.3 header without the HDF5 signature at byte 512.
+    #[error("{path}: a MATLAB v7.3 header without its HDF5 part at byte 512 (truncated?)")]
     V73 { path: PathBuf },
     #[error("{path}: byte {offset}: {msg}")]
     Malformed {
@@ -87,6 +93,41 @@ pub enum MatValue {
 }
 
 impl MatValue {
+    /// A real `double` array of `dims` (column-major `re`).
+    pub fn real(dims: Vec<usize>, re: Vec<f64>) -> MatValue {
+        MatValue::Numeric {
+            class: NumericClass::Double,
+            dims,
+            re,
+            im: None,
+        }
+    }
+
+    /// A real `double` matrix.
+    pub fn matrix(m: &faer::Mat<f64>) -> MatValue {
+        let (r, c) = (m.nrows(), m.ncols());
+        let re = (0..c)
+            .flat_map(|j| (0..r).map(move |i| m[(i, j)]))
+            .collect();
+        MatValue::real(vec![r, c], re)
+    }
+
+    /// A `1 x n` char array.
+    pub fn text(s: &str) -> MatValue {
+        MatValue::Char {
+            dims: vec![1, s.encode_utf16().count()],
+            text: s.to_string(),
+        }
+    }
+
+    /// A `1 x n` cell array of char arrays (channel names).
+    pub fn names(v: &[String]) -> MatValue {
+        MatValue::Cell {
+            dims: vec![1, v.len()],
+            items: v.iter().map(|s| MatValue::text(s)).collect(),
+        }
+    }
+
     /// Field `name` of struct element `index`.
     pub fn field(&self, index: usize, name: &str) -> Option<&MatValue> {
         match self {
@@ -173,9 +214,7 @@ pub fn parse_mat(bytes: &[u8], path: &Path) -> Result<MatFile, MatError> {
         msg: msg.into(),
     };
     if bytes.len() >= 520 && &bytes[512..520] == b"\x89HDF\r\n\x1a\n" {
-        return Err(MatError::V73 {
-            path: path.to_path_buf(),
-        });
+        return v73::parse_v73(bytes, path);
     }
     if bytes.len() < 128 {
         return Err(not_mat("shorter than the 128-byte header"));

@@ -19,7 +19,7 @@
 //! record, and the same record always gives the same bytes.
 
 use crate::fsio::WriteError;
-use crate::table::{push_f64, Table, TableError};
+use crate::table::{push_f64, Delimiter, Table, TableError};
 use std::path::{Path, PathBuf};
 
 /// Largest deviation of a time stamp from the uniform grid, in sample periods.
@@ -267,22 +267,40 @@ pub fn read_record_with_gaps(path: &Path) -> Result<TimeRecord, RecordFileError>
         path: path.to_path_buf(),
         source,
     })?;
-    parse_record_with_gaps(&text, path)
+    parse_record_with_gaps(&text, path, Delimiter::Auto)
 }
 
-/// Parse time-record CSV text; `path` is used in error messages only.
+/// Parse time-record CSV text, detecting the delimiter; `path` is used in error messages only.
 pub fn parse_record(text: &str, path: &Path) -> Result<TimeRecord, RecordFileError> {
-    parse(text, path, false)
+    parse_record_with(text, path, Delimiter::Auto)
 }
 
-/// [`parse_record`] for a record with gaps (`NaN` samples allowed; the time column must still
-/// be complete).
-pub fn parse_record_with_gaps(text: &str, path: &Path) -> Result<TimeRecord, RecordFileError> {
-    parse(text, path, true)
+/// Parse time-record CSV text with fields separated by `delimiter` ([`crate::table`]).
+pub fn parse_record_with(
+    text: &str,
+    path: &Path,
+    delimiter: Delimiter,
+) -> Result<TimeRecord, RecordFileError> {
+    parse(text, path, delimiter, false)
 }
 
-fn parse(text: &str, path: &Path, gaps: bool) -> Result<TimeRecord, RecordFileError> {
-    let mut t = Table::parse(text).map_err(|source| RecordFileError::Syntax {
+/// [`parse_record_with`] for a record with gaps (`NaN` samples allowed; the time column must
+/// still be complete).
+pub fn parse_record_with_gaps(
+    text: &str,
+    path: &Path,
+    delimiter: Delimiter,
+) -> Result<TimeRecord, RecordFileError> {
+    parse(text, path, delimiter, true)
+}
+
+fn parse(
+    text: &str,
+    path: &Path,
+    delimiter: Delimiter,
+    gaps: bool,
+) -> Result<TimeRecord, RecordFileError> {
+    let mut t = Table::parse_with(text, delimiter).map_err(|source| RecordFileError::Syntax {
         path: path.to_path_buf(),
         source,
     })?;

@@ -5,6 +5,7 @@ use crate::arrays::{columns, lines_to_py, names, per_line, vec_to_py, vector};
 use crate::error::{avc_msg, OrAvc};
 use avc_ident::frf::Frf;
 use avc_ident::import::{self, Format, RecordOptions};
+use avc_ident::table::Delimiter;
 use avc_ident::lpm::{estimate_frf_lpm, LpmConfig, DEFAULT_DEGREE};
 use avc_ident::record::TimeRecord;
 use avc_ident::spectral::{estimate_frf, Detrend, Estimator, Overlap, WelchConfig};
@@ -209,7 +210,7 @@ fn frf(
 fn read_frf(py: Python<'_>, path: PathBuf, format: &str, full: bool) -> PyResult<PyObject> {
     let format: Format = parse(format, "format")?;
     let frf = py
-        .allow_threads(|| import::read_frf(&path, format))
+        .allow_threads(|| import::read_frf(&path, format, Delimiter::Auto))
         .or_avc("")?;
     let frf = PyFrf {
         frf,
@@ -311,6 +312,7 @@ fn read_record<'py>(
         variable,
         time_column,
         fs_hz: fs,
+        ..RecordOptions::default()
     };
     let rec = py
         .allow_threads(|| import::read_record(&path, format, &opts))

@@ -1,7 +1,8 @@
 //! `avc identify`: a state-space model from an FRF by frequency-domain subspace identification.
 
-use super::input::FormatArg;
+use super::input::{CsvArg, FormatArg};
 use super::CmdResult;
+use avc_analysis::report::{write_fit_figures, FitInputs};
 use avc_ident::frf::Frf;
 use avc_ident::identify::{coherence_weights, identify, std_weights, Target};
 use avc_ident::import::read_frf;
@@ -31,6 +32,8 @@ pub struct Args {
     frf: PathBuf,
     #[command(flatten)]
     format: FormatArg,
+    #[command(flatten)]
+    csv: CsvArg,
     /// Model order, or `auto` (largest singular-value gap below rel. 0.1 of sigma_1).
     #[arg(long, value_parser = parse_order)]
     order: Order,
@@ -81,6 +84,10 @@ pub struct Args {
     /// Output model JSON.
     #[arg(short, long)]
     out: PathBuf,
+    /// Also draw the fit into this directory: measured vs model FRF per channel (magnitude and
+    /// phase), coherence, singular values with the chosen order (PNG + SVG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -256,7 +263,7 @@ fn print_summary(id: &Identified, model: &StateSpace, fit: &FitReport, frf: &Frf
 
 pub fn run(a: Args) -> CmdResult {
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.frf])?;
-    let frf = selected(&a, read_frf(&a.frf, a.format.format)?)?;
+    let frf = selected(&a, read_frf(&a.frf, a.format.format, a.csv.delimiter)?)?;
     for w in frf.coherence_warnings() {
         println!("warning: {}: {w}", a.frf.display());
     }
@@ -324,5 +331,17 @@ pub fn run(a: Args) -> CmdResult {
     );
     write_model(&model, &a.out, Some(&desc))?;
     println!("wrote {}", a.out.display());
+    if let Some(dir) = &a.plot {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let source = a.frf.display().to_string();
+        let what = FitInputs {
+            model: Some(&model),
+            singular_values: Some((&id.singular_values, id.order)),
+            source: &source,
+        };
+        for f in write_fit_figures(&frf, &what, dir)? {
+            println!("wrote {}", f.display());
+        }
+    }
     Ok(())
 }

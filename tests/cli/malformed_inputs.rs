@@ -302,7 +302,8 @@ fn mat_files() {
     h5[..19].copy_from_slice(b"MATLAB 7.3 MAT-file");
     h5[512..520].copy_from_slice(b"\x89HDF\r\n\x1a\n");
     let e = convert("mat_v73", "h.mat", &h5, "o.csv");
-    assert!(e.contains("v7.3") && e.contains("-v7"), "{e}");
+    // An HDF5 signature and no HDF5 file behind it.
+    assert!(e.contains("v7.3 (HDF5)") && e.contains("byte 512"), "{e}");
     let e = convert("mat_v4", "v4.mat", &[0u8; 300], "o.csv");
     assert!(e.contains("MAT v4"), "{e}");
     let mut bad = mat_header(b"XX");
@@ -591,7 +592,8 @@ fn identify_refuses_bad_frf_files_in_any_format() {
     let time = uff58(1, R7, DATA);
     let coh_only = uff58(6, R7, DATA);
     let good = good_uff();
-    let cases: [(&str, &str, &[u8], &str); 5] = [
+    let record_mat = mat_matrix();
+    let cases: [(&str, &str, &[u8], &str); 6] = [
         ("identify_uff_time_only", "h.uff", time.as_bytes(), "FRF"),
         (
             "identify_uff_coherence_only",
@@ -605,7 +607,8 @@ fn identify_refuses_bad_frf_files_in_any_format() {
             &good.as_bytes()[..good.len() - 7],
             "no closing",
         ),
-        ("identify_mat", "h.mat", b"MATLAB 5.0", "CSV or UFF"),
+        ("identify_mat", "h.mat", b"MATLAB 5.0", "128-byte header"),
+        ("identify_mat_record", "h.mat", &record_mat, "no FRF"),
         (
             "identify_unknown_extension",
             "h.frf",

@@ -5,6 +5,7 @@ use avc_ident::record::{parse_record, parse_record_with_gaps, TimeRecord};
 use avc_ident::spectral::{
     estimate_frf, Detrend, Estimator, Overlap, SpectralError, Welch, WelchConfig,
 };
+use avc_ident::table::Delimiter;
 use avc_ident::window::Window;
 use std::path::Path;
 
@@ -14,10 +15,10 @@ const CSV: &str = "# fs_hz=10\ntime_s,u,y\n0,1,2\n0.1,NaN,3\n0.2,2,4\n";
 fn nan_is_a_missing_sample_only_in_a_record_with_gaps() {
     let p = Path::new("run.csv");
     assert!(parse_record(CSV, p).is_err());
-    let r = parse_record_with_gaps(CSV, p).unwrap();
+    let r = parse_record_with_gaps(CSV, p, Delimiter::Auto).unwrap();
     assert!(r.channel("u").unwrap()[1].is_nan());
-    assert!(parse_record_with_gaps(&CSV.replace("NaN", "inf"), p).is_err());
-    assert!(parse_record_with_gaps(&CSV.replace("0.1,NaN", "NaN,1"), p).is_err());
+    assert!(parse_record_with_gaps(&CSV.replace("NaN", "inf"), p, Delimiter::Auto).is_err());
+    assert!(parse_record_with_gaps(&CSV.replace("0.1,NaN", "NaN,1"), p, Delimiter::Auto).is_err());
     let data = vec![vec![1.0, f64::NAN], vec![1.0, 2.0]];
     let names = vec!["u".to_string(), "y".to_string()];
     assert!(TimeRecord::new(10.0, 0.0, names.clone(), data.clone()).is_err());
