@@ -5,7 +5,7 @@ use super::input::{CsvArg, FormatArg};
 use super::CmdResult;
 use avc_analysis::predict::figure::prediction_figure;
 use avc_analysis::predict::{predict_design, MeasuredLoop, PredictSettings, Sampling};
-use avc_analysis::tune::{tune, Evaluation, Knobs, TuneResult, TuneSettings};
+use avc_analysis::tune::{tune, Evaluation, Knobs, Reach, TuneResult, TuneSettings, REACH_DB};
 use avc_control::design::DesignConfig;
 use avc_ident::fsio::{ensure_not_input, write_atomic};
 use avc_ident::import::read_frf;
@@ -91,6 +91,8 @@ struct Report<'a> {
     evaluations: usize,
     best: &'a str,
     choices: Vec<ChoiceReport<'a>>,
+    /// The target modes the best design attenuates by less than 6 dB, each searched alone.
+    reach: &'a [Reach],
 }
 
 fn parse_band(s: &str) -> Result<(f64, f64), String> {
@@ -181,6 +183,32 @@ pub fn run(a: Args) -> CmdResult {
     Ok(())
 }
 
+/// What the search found for a mode the best design attenuates by less than [`REACH_DB`].
+fn reach_line(m: &Reach) -> String {
+    let alone = m
+        .alone_modes_db
+        .iter()
+        .map(|v| format!("{v:+.1}"))
+        .collect::<Vec<_>>()
+        .join(" / ");
+    if m.out_of_reach {
+        format!(
+            "  mode at {:.1} Hz: {:+.1} dB; out of reach within these bounds: the same search \
+             maximising it alone finds at most {:+.1} dB (target modes then {alone} dB); relax \
+             --max-amplification-db or --margin, or change the bench where it limits the loop \
+             (actuator placement, the anti-aliasing corner, the delay)",
+            m.mode_hz, m.attenuation_db, m.alone_db
+        )
+    } else {
+        format!(
+            "  mode at {:.1} Hz: {:+.1} dB, below {REACH_DB} dB by a trade-off: a design \
+             maximising it alone gives {:+.1} dB (target modes then {alone} dB); fewer \
+             --target-modes attenuate it more",
+            m.mode_hz, m.attenuation_db, m.alone_db
+        )
+    }
+}
+
 fn print_result(r: &TuneResult) {
     println!(
         "target modes (Hz): {}; {} candidates evaluated",
@@ -220,6 +248,9 @@ fn print_result(r: &TuneResult) {
             }
         }
     }
+    for m in &r.reach {
+        println!("{}", reach_line(m));
+    }
 }
 
 fn write_report(
@@ -244,7 +275,7 @@ fn write_report(
         })
         .collect();
     let report = Report {
-        format: "avc-tune-1",
+        format: "avc-tune-2",
         settings,
         target_modes_hz: &r.models.target_modes_hz,
         plant_modes_hz: &r.models.plant_modes_hz,
@@ -252,6 +283,7 @@ fn write_report(
         evaluations: r.evaluations,
         best: &r.per_internal_model[r.best].0,
         choices,
+        reach: &r.reach,
     };
     let mut json = serde_json::to_string_pretty(&report)?;
     json.push('\n');

@@ -24,12 +24,18 @@
 //!    [`TuneSettings::amplification_db`]. Among feasible designs the largest smallest attenuation
 //!    of the target modes wins (then the smaller FRF RMS ratio); among infeasible
 //!    ones the smallest violation.
+//! 4. **Reach** ([`Reach`]): each target mode the best design attenuates by less than
+//!    [`REACH_DB`] is searched alone (the same descent from the best design, that mode's
+//!    attenuation maximised under the same bounds): a mode even that cannot lift to
+//!    [`REACH_DB`] is named out of reach of the bench; otherwise it was traded for the others.
 
 pub mod models;
 pub mod search;
 
 pub use models::{resonances, DesignModels};
-pub use search::{tune, Evaluation, Knobs, TuneProgress, TuneResult, TuneSettings, Tuned};
+pub use search::{
+    tune, Evaluation, Knobs, Reach, TuneProgress, TuneResult, TuneSettings, Tuned, REACH_DB,
+};
 
 use crate::paper::stages::StageError;
 use crate::predict::PredictError;

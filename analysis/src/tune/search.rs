@@ -20,6 +20,9 @@ const MODE_WEIGHTS: [f64; 8] = [0.0, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6];
 const MAX_PASSES: usize = 4;
 /// The internal-model choices: the paper's repetitive MPC and the MPC without it.
 pub const INTERNAL_MODELS: [&str; 2] = ["first-mode", "none"];
+/// A target mode the best design attenuates by less than this (dB, the attenuation a design must
+/// give each mode on the bench) is searched alone ([`Reach`]).
+pub const REACH_DB: f64 = 6.0;
 
 /// What a design must satisfy, and where it is judged.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -171,6 +174,24 @@ pub struct Tuned {
     pub evaluation: Evaluation,
 }
 
+/// A target mode the best design attenuates by less than [`REACH_DB`], and what a design could
+/// give it alone: the same coordinate descent from the best design, maximising that mode's
+/// attenuation under the same bounds. When even that stays below [`REACH_DB`] the mode is out of
+/// reach of this bench (its actuators, its signal chain's phase lag, the bounds); otherwise the
+/// best design traded it for the other modes.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Reach {
+    pub mode_hz: f64,
+    /// Its predicted attenuation in the best design (dB).
+    pub attenuation_db: f64,
+    /// The largest predicted attenuation of a feasible design maximising it alone (dB).
+    pub alone_db: f64,
+    /// Every target mode's predicted attenuation in that design (dB).
+    pub alone_modes_db: Vec<f64>,
+    /// `alone_db < REACH_DB`.
+    pub out_of_reach: bool,
+}
+
 /// The outcome of a tuning.
 #[derive(Clone, Debug)]
 pub struct TuneResult {
@@ -182,6 +203,9 @@ pub struct TuneResult {
     pub best: usize,
     /// Candidates evaluated.
     pub evaluations: usize,
+    /// The target modes the best design attenuates by less than [`REACH_DB`], each searched
+    /// alone.
+    pub reach: Vec<Reach>,
 }
 
 impl TuneResult {
@@ -200,9 +224,19 @@ pub type TuneProgress<'a> = &'a (dyn Fn(usize, usize) + Sync);
 struct Problem<'a> {
     models: &'a DesignModels,
     base: &'a DesignConfig,
-    measured: MeasuredLoop,
-    predict: PredictSettings,
+    measured: &'a MeasuredLoop,
+    predict: &'a PredictSettings,
     settings: &'a TuneSettings,
+    /// The target mode maximised alone ([`Reach`]); `None`: the smallest over all of them.
+    focus: Option<usize>,
+}
+
+/// Where a descent is in the whole search, for the progress callback.
+struct Sweeps<'a> {
+    done: usize,
+    total: usize,
+    evaluations: usize,
+    progress: TuneProgress<'a>,
 }
 
 impl Problem<'_> {
@@ -220,7 +254,7 @@ impl Problem<'_> {
             Ok(d) => d,
             Err(e) => return Evaluation::failed(e),
         };
-        let p = match predict_design(&self.measured, &design, &self.predict) {
+        let p = match predict_design(self.measured, &design, self.predict) {
             Ok(p) => p,
             Err(e) => return Evaluation::failed(e.to_string()),
         };
@@ -228,7 +262,10 @@ impl Problem<'_> {
             return Evaluation::failed("no output/disturbance pair".into());
         };
         let attenuation_db: Vec<f64> = pair.modes.iter().map(|m| m.attenuation_db).collect();
-        let min_attenuation_db = attenuation_db.iter().copied().fold(f64::INFINITY, f64::min);
+        let min_attenuation_db = match self.focus {
+            Some(j) => attenuation_db.get(j).copied().unwrap_or(f64::NEG_INFINITY),
+            None => attenuation_db.iter().copied().fold(f64::INFINITY, f64::min),
+        };
         let s = self.settings;
         let margin = p.margin.sigma_min;
         let violation = (pair.worst.db - s.amplification_db).max(0.0)
@@ -272,6 +309,44 @@ impl Problem<'_> {
                 .collect::<Vec<Evaluation>>()
         })
     }
+
+    /// Coordinate descent from `start` (module documentation of [`super`]): every value of one
+    /// setting with the others fixed, the best kept, until a pass changes nothing.
+    fn descend(&self, start: Knobs, sweeps: &mut Sweeps) -> (Knobs, Evaluation) {
+        let mut cur_eval = self.evaluate(&start);
+        let mut cur = start;
+        sweeps.evaluations += 1;
+        let dims = 3 + cur.mode_weights.len();
+        for _ in 0..MAX_PASSES {
+            let mut changed = false;
+            for dim in 0..dims {
+                let list: Vec<Knobs> = neighbours(&cur, dim)
+                    .into_iter()
+                    .filter(|k| *k != cur)
+                    .collect();
+                let evals = self.evaluate_all(&list);
+                sweeps.evaluations += list.len();
+                for (k, e) in list.into_iter().zip(evals) {
+                    if e.better_than(&cur_eval) {
+                        cur = k;
+                        cur_eval = e;
+                        changed = true;
+                    }
+                }
+                sweeps.done += 1;
+                (sweeps.progress)(sweeps.done.min(sweeps.total), sweeps.total);
+            }
+            if !changed {
+                break;
+            }
+        }
+        (cur, cur_eval)
+    }
+}
+
+/// The sweeps of a descent from `k` at most.
+fn sweeps_of(k: &Knobs) -> usize {
+    MAX_PASSES * (3 + k.mode_weights.len())
 }
 
 /// The values of setting `dim` around `k` (`dim` 0: gamma, 1: r_scale, 2: rf, 3..: mode weights).
@@ -330,16 +405,18 @@ pub fn tune(
         },
     )?;
     let measured = MeasuredLoop::for_design(plant, Some(disturbance), &probe, settings.sampling)?;
+    let predict = PredictSettings {
+        modes_hz: models.target_modes_hz.clone(),
+        band_hz: settings.judged_hz,
+        ..PredictSettings::default()
+    };
     let problem = Problem {
         models: &models,
         base,
-        measured,
-        predict: PredictSettings {
-            modes_hz: models.target_modes_hz.clone(),
-            band_hz: settings.judged_hz,
-            ..PredictSettings::default()
-        },
+        measured: &measured,
+        predict: &predict,
         settings,
+        focus: None,
     };
     let starts: Vec<Knobs> = INTERNAL_MODELS
         .iter()
@@ -354,43 +431,16 @@ pub fn tune(
             })
         })
         .collect();
-    let total: usize = starts
-        .iter()
-        .map(|k| MAX_PASSES * (3 + k.mode_weights.len()))
-        .sum();
-    let mut sweeps = 0;
-    let mut evaluations = 0;
-    let mut results: Vec<(Knobs, Evaluation)> = Vec::new();
-    for start in starts {
-        let mut cur_eval = problem.evaluate(&start);
-        let mut cur = start;
-        evaluations += 1;
-        let dims = 3 + cur.mode_weights.len();
-        for _ in 0..MAX_PASSES {
-            let mut changed = false;
-            for dim in 0..dims {
-                let list: Vec<Knobs> = neighbours(&cur, dim)
-                    .into_iter()
-                    .filter(|k| *k != cur)
-                    .collect();
-                let evals = problem.evaluate_all(&list);
-                evaluations += list.len();
-                for (k, e) in list.into_iter().zip(evals) {
-                    if e.better_than(&cur_eval) {
-                        cur = k;
-                        cur_eval = e;
-                        changed = true;
-                    }
-                }
-                sweeps += 1;
-                progress(sweeps, total);
-            }
-            if !changed {
-                break;
-            }
-        }
-        results.push((cur, cur_eval));
-    }
+    let mut sweeps = Sweeps {
+        done: 0,
+        total: starts.iter().map(sweeps_of).sum(),
+        evaluations: 0,
+        progress,
+    };
+    let results: Vec<(Knobs, Evaluation)> = starts
+        .into_iter()
+        .map(|start| problem.descend(start, &mut sweeps))
+        .collect();
     let mut per_internal_model = Vec::new();
     for im in INTERNAL_MODELS {
         let mut best: Option<&(Knobs, Evaluation)> = None;
@@ -429,7 +479,6 @@ pub fn tune(
                 .unwrap_or_else(|| "no candidate".into()),
         )
     })?;
-    progress(total, total);
     let (im, chosen) = &per_internal_model[best];
     let e = &chosen
         .as_ref()
@@ -446,11 +495,41 @@ pub fn tune(
             min_margin: settings.margin,
         });
     }
+    let chosen = chosen.as_ref().expect("the best choice has a design");
+    let weak: Vec<usize> = (0..e.attenuation_db.len())
+        .filter(|&j| e.attenuation_db[j] < REACH_DB)
+        .collect();
+    sweeps.total = sweeps.done + weak.len() * sweeps_of(&chosen.knobs);
+    let reach = weak
+        .into_iter()
+        .map(|j| {
+            let alone = Problem {
+                focus: Some(j),
+                ..problem
+            };
+            let (_, a) = alone.descend(chosen.knobs.clone(), &mut sweeps);
+            let alone_db = if a.feasible {
+                a.attenuation_db[j]
+            } else {
+                e.attenuation_db[j]
+            };
+            Reach {
+                mode_hz: models.target_modes_hz[j],
+                attenuation_db: e.attenuation_db[j],
+                alone_db,
+                alone_modes_db: a.attenuation_db,
+                out_of_reach: alone_db < REACH_DB,
+            }
+        })
+        .collect();
+    progress(sweeps.total, sweeps.total);
+    let evaluations = sweeps.evaluations;
     Ok(TuneResult {
         models,
         per_internal_model,
         best,
         evaluations,
+        reach,
     })
 }
 
@@ -506,6 +585,28 @@ mod tests {
         // deterministic: the same search gives the same design
         let again = tune(&plant, &dist, &rig_base(), &settings, &|_, _| {}).unwrap();
         assert_eq!(again.best().knobs, best.knobs);
+    }
+
+    /// Under a tight amplification bound the best design leaves a mode below `REACH_DB`; the
+    /// search of that mode alone starts from the best design, so it never gives less, and the
+    /// verdict follows from it.
+    #[test]
+    fn a_mode_below_the_reach_is_searched_alone() {
+        let (plant, dist) = (dataset("plant_frf.csv"), dataset("disturbance_frf.csv"));
+        let settings = TuneSettings {
+            amplification_db: 0.5,
+            ..narrow()
+        };
+        let r = tune(&plant, &dist, &rig_base(), &settings, &|_, _| {}).unwrap();
+        let e = &r.best().evaluation;
+        let weak = e.attenuation_db.iter().filter(|&&a| a < REACH_DB).count();
+        assert!(weak > 0, "{e:?}");
+        assert_eq!(r.reach.len(), weak);
+        for m in &r.reach {
+            assert!(m.alone_db >= m.attenuation_db - 1e-9, "{m:?}");
+            assert_eq!(m.out_of_reach, m.alone_db < REACH_DB);
+            assert_eq!(m.alone_modes_db.len(), e.attenuation_db.len());
+        }
     }
 
     #[test]
