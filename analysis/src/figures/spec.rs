@@ -71,11 +71,15 @@ pub(super) const PALETTE: [(u8, u8, u8); 8] = [
 impl Style {
     /// The `i`-th style of the figure palette: 8 distinct colours, dash patterns cycling
     /// solid / long / short so that neighbours also differ in grey-scale print. Callers give
-    /// each controller a fixed index so it looks the same in every figure.
+    /// each controller a fixed index so it looks the same in every figure. Black (index 0, the
+    /// reference curve: the open loop) is not repeated: past the palette the colours cycle over
+    /// the other seven.
     pub fn nth(i: usize) -> Self {
         let dash = [Dash::Solid, Dash::Long, Dash::Short][i % 3];
+        let n = PALETTE.len();
+        let colour = if i < n { i } else { 1 + (i - n) % (n - 1) };
         Self {
-            rgb: PALETTE[i % PALETTE.len()],
+            rgb: PALETTE[colour],
             dash,
             width: 2,
         }
