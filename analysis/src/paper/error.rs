@@ -12,6 +12,8 @@ use std::path::PathBuf;
 pub enum PaperError {
     #[error(transparent)]
     Stage(#[from] stages::StageError),
+    #[error("tuned design: {0}")]
+    Tune(#[from] crate::tune::TuneError),
     #[error("experiments: {0}")]
     Experiment(#[from] ExperimentError),
     #[error("evaluation of `{scenario}`: {source}")]

@@ -5,6 +5,7 @@
 //! every controller, a figure picks the ones of the paper's figure. Every voltage is in volts at
 //! the actuator (the amplifier's output), Fig. 3's plant FRF included.
 
+use super::designs::{side_by_side, Compared, DesignChoice};
 use super::error::PaperError;
 use super::model_figures::{
     measurement_coherence_figure, model_frf_figure, order_figure, pole_figure,
@@ -27,6 +28,8 @@ pub struct Study<'a> {
     pub dist: &'a IdentifiedModel,
     pub designed: &'a Designed,
     pub outcomes: &'a [ScenarioOutcome],
+    /// The other designs through the same scenarios ([`super::designs`]).
+    pub compared: &'a [Compared],
     /// Actuator volts per DAQ volt: the plant FRF is drawn per volt at the actuator, the unit
     /// of every voltage of the report.
     pub amplifier_gain: f64,
@@ -44,7 +47,7 @@ const fn spec(stem: &'static str, title: &'static str) -> FigureSpec {
 }
 
 /// Every figure, in the paper's order.
-pub const FIGURES: [FigureSpec; 20] = [
+pub const FIGURES: [FigureSpec; 24] = [
     spec(
         "fig03_plant_frf",
         "Fig. 3: plant FRF, measured vs identified (6 states)",
@@ -116,6 +119,22 @@ pub const FIGURES: [FigureSpec; 20] = [
         "pulse_observer_error_all",
         "Observer output error of every observer-based controller, pulse",
     ),
+    spec(
+        "designs_closed_loop_frf",
+        "The three designs: closed-loop FRF shaker -> ldv with the MPC (random 0-800 Hz)",
+    ),
+    spec(
+        "designs_pulse_response",
+        "The three designs: pulse response with the MPC (first pulse)",
+    ),
+    spec(
+        "designs_chirp_response",
+        "The three designs: chirp response with the MPC (1-250 Hz)",
+    ),
+    spec(
+        "designs_saturation_response",
+        "The three designs: saturation event with the MPC (rollout remedy), the whole 10 s",
+    ),
 ];
 
 /// The band of Fig. 13's zoom: the paper's 14–18 Hz subplot around the first mode, Hz.
@@ -126,6 +145,35 @@ pub const RANDOM_FMAX_HZ: f64 = 800.0;
 fn outcome<'a>(study: &'a Study, s: Scenario) -> Result<&'a ScenarioOutcome, FigureError> {
     ScenarioOutcome::find(study.outcomes, s)
         .ok_or_else(|| FigureError::NoData(format!("scenario `{s}` was not run")))
+}
+
+/// `scenario`'s open loop and MPC run of every design (rig setting first), side by side.
+fn designs(
+    study: &Study,
+    s: Scenario,
+) -> Result<
+    (
+        crate::runs::RunSet,
+        Vec<(String, avc_ident::spectral::FrfEstimate)>,
+    ),
+    FigureError,
+> {
+    let mut all = vec![(DesignChoice::Rig, outcome(study, s)?)];
+    for c in study.compared {
+        let o = ScenarioOutcome::find(&c.outcomes, s).ok_or_else(|| {
+            FigureError::NoData(format!(
+                "scenario `{s}` was not run for {}",
+                c.candidate.choice.name()
+            ))
+        })?;
+        all.push((c.candidate.choice, o));
+    }
+    Ok(side_by_side(&all, Mpc.name(), Mpc.label()))
+}
+
+/// The run names of a side-by-side set, in its order.
+fn run_names(set: &crate::runs::RunSet) -> Vec<&str> {
+    set.runs.iter().map(|(n, _)| n.as_str()).collect()
 }
 
 /// Draw one figure of [`FIGURES`].
@@ -232,6 +280,22 @@ fn build(study: &Study, f: &FigureSpec) -> Result<Figure, FigureError> {
             &ControllerKind::names(&[Lqg, Mpc, MpcPaper]),
             sw,
         ),
+        "designs_closed_loop_frf" => {
+            let (set, closed) = designs(study, Scenario::Random)?;
+            closed_loop_frf_figure(t, &set, &closed, &run_names(&set), RANDOM_FMAX_HZ)
+        }
+        "designs_pulse_response" => {
+            let (set, _) = designs(study, Scenario::Pulse)?;
+            response_figure(t, &set, &run_names(&set), pw)
+        }
+        "designs_chirp_response" => {
+            let (set, _) = designs(study, Scenario::Chirp)?;
+            response_figure(t, &set, &run_names(&set), None)
+        }
+        "designs_saturation_response" => {
+            let (set, _) = designs(study, Scenario::Saturation)?;
+            response_figure(t, &set, &run_names(&set), sw)
+        }
         other => Err(FigureError::BadParameter(format!(
             "unknown figure `{other}`"
         ))),

@@ -3,6 +3,9 @@
 //! design -> every closed-loop scenario -> evaluation -> figures and tables.
 //!
 //! - [`stages`]: measure, identify, design;
+//! - [`designs`]: the three designs compared — the rig setting (the report's main design), the
+//!   paper's printed settings, and `avc tune`'s design from control-rate multisine FRFs — each
+//!   through every scenario (`scenarios`: one scenario with every controller, timed);
 //! - [`model_figures`]: Figs. 3–5, the singular values, the pole map;
 //! - [`figure_set`]: which figure shows what, under which file name;
 //! - the figures of one scenario's runs come from [`crate::report`] (also `avc report`);
@@ -14,21 +17,21 @@
 //! byte for byte, on every run: fixed seeds, no timestamps, ordered collections only (so
 //! `timing.json` is the one file of `reports/paper/` git ignores).
 
+pub mod designs;
 mod error;
 pub mod figure_set;
 pub mod model_figures;
 mod outcome;
+mod scenarios;
 pub mod stages;
 pub mod summary;
 
-use crate::evaluate::{controller_frfs, evaluate, AnalyzeSettings};
-use crate::experiments::{
-    run_scenario, BaselineSettings, ControllerKind, ExperimentContext, Scenario,
-};
+use crate::experiments::{BaselineSettings, ExperimentContext, Scenario};
+use designs::{Compared, DesignChoice};
 pub use error::PaperError;
 pub use outcome::ScenarioOutcome;
+use scenarios::{run_one, Clock};
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 pub use summary::{LoopStepTime, StageTime, Timing};
 
 /// What [`run_paper`] does besides computing the numbers.
@@ -52,82 +55,6 @@ pub type Progress<'a> = &'a mut dyn FnMut(&str, usize, usize);
 pub struct PaperRun {
     pub files: Vec<PathBuf>,
     pub timing: Timing,
-}
-
-struct Clock {
-    timing: Timing,
-    start: Instant,
-}
-
-impl Clock {
-    fn new() -> Self {
-        Clock {
-            timing: Timing::default(),
-            start: Instant::now(),
-        }
-    }
-    fn lap(&mut self, stage: &str) {
-        let now = Instant::now();
-        self.timing.stages.push(StageTime {
-            stage: stage.to_string(),
-            seconds: (now - self.start).as_secs_f64(),
-        });
-        self.start = now;
-    }
-}
-
-/// The Welch plan of a scenario's closed-loop FRFs: the paper's (0.125 Hz lines) for `random`,
-/// the automatic one ([`crate::evaluate::auto_nperseg`]) for the shorter transient scenarios.
-fn analyze_settings(ctx: &ExperimentContext, scenario: Scenario) -> AnalyzeSettings {
-    AnalyzeSettings {
-        nperseg: (scenario == Scenario::Random).then(|| ctx.welch().nperseg),
-        ..AnalyzeSettings::default()
-    }
-}
-
-/// Simulate one scenario with every controller, timing each run, and evaluate it.
-fn run_one(
-    ctx: &ExperimentContext,
-    scenario: Scenario,
-    clock: &mut Clock,
-    progress: &mut dyn FnMut(&str, usize, usize),
-) -> Result<ScenarioOutcome, PaperError> {
-    let name = scenario.name();
-    let kinds = ControllerKind::ALL;
-    let steps = ctx.disturbance(scenario, None)?.len();
-    let mut last = Instant::now();
-    let mut per_run = Vec::with_capacity(kinds.len());
-    progress(name, 0, kinds.len() + 1);
-    let set = run_scenario(ctx, scenario, &kinds, &mut |done, total| {
-        let now = Instant::now();
-        per_run.push((now - last).as_secs_f64());
-        last = now;
-        progress(name, done, total + 1);
-    })?;
-    for (kind, seconds) in kinds.iter().zip(per_run) {
-        clock.timing.loop_steps.push(LoopStepTime {
-            scenario: name.to_string(),
-            controller: kind.name().to_string(),
-            steps,
-            mean_us: 1e6 * seconds / steps.max(1) as f64,
-        });
-    }
-    let eval = |source| PaperError::Eval {
-        scenario: name,
-        source,
-    };
-    let settings = analyze_settings(ctx, scenario);
-    let evaluation = evaluate(&set, &settings).map_err(eval)?;
-    let controller = controller_frfs(&set, &evaluation.plan).map_err(eval)?;
-    progress(name, kinds.len() + 1, kinds.len() + 1);
-    clock.lap(name);
-    Ok(ScenarioOutcome {
-        scenario,
-        set,
-        results: evaluation.results,
-        closed: evaluation.closed,
-        controller,
-    })
 }
 
 /// Run the whole study into `out` (created if needed): the stages of the module documentation,
@@ -156,7 +83,8 @@ pub fn run_paper(
     clock.lap("identify");
 
     progress("design", 0, 1);
-    let designed = stages::design(&measured.config, &plant.model, &dist.model)?;
+    let rig = designs::hand_set(DesignChoice::Rig, &measured.config, &plant, &dist)?;
+    let designed = &rig.designed;
     progress("design", 1, 1);
     clock.lap("design");
 
@@ -175,16 +103,53 @@ pub fn run_paper(
 
     let outcomes = Scenario::ALL
         .iter()
-        .map(|&s| run_one(&ctx, s, &mut clock, progress))
+        .map(|&s| run_one(&ctx, s, s.name(), &mut clock, progress))
         .collect::<Result<Vec<_>, _>>()?;
+
+    // the other two designs (module `designs`), through the same scenarios
+    let mut compared = Vec::new();
+    for choice in [DesignChoice::Printed, DesignChoice::Tuned] {
+        let stage = format!("{}: design", choice.name());
+        progress(&stage, 0, 1);
+        let candidate = match choice {
+            DesignChoice::Tuned => {
+                let base = stages::rig_config(
+                    &measured.config,
+                    &designed.generator,
+                    stages::Setting::Rig,
+                )?;
+                designs::tuned(&measured.config, &base)?
+            }
+            _ => designs::hand_set(choice, &measured.config, &plant, &dist)?,
+        };
+        let design = &candidate.designed.design;
+        let alt = designs::context(&measured.config, design, &ctx)?;
+        let saturation = designs::saturation_context(&measured.config, design, &alt)?;
+        let mut done = Compared {
+            candidate,
+            ctx: alt,
+            saturation,
+            outcomes: Vec::new(),
+        };
+        done.context_of(Scenario::Saturation).lqg()?;
+        progress(&stage, 1, 1);
+        clock.lap(&stage);
+        for &s in &Scenario::ALL {
+            let label = format!("{}: {}", choice.name(), s.name());
+            let o = run_one(done.context_of(s), s, &label, &mut clock, progress)?;
+            done.outcomes.push(o);
+        }
+        compared.push(done);
+    }
 
     let mut files = Vec::new();
     if options.figures {
         let study = figure_set::Study {
             plant: &plant,
             dist: &dist,
-            designed: &designed,
+            designed,
             outcomes: &outcomes,
+            compared: &compared,
             amplifier_gain: measured.config.amplifier.gain,
         };
         figure_set::write_all(&study, out, &mut files, progress)?;
@@ -192,7 +157,8 @@ pub fn run_paper(
     }
 
     progress("summary", 0, 1);
-    let summary = summary::Summary::new(&measured, &plant, &dist, &designed, &ctx, &outcomes)?;
+    let summary =
+        summary::Summary::new(&measured, &plant, &dist, &rig, &ctx, &outcomes, &compared)?;
     files.extend(summary::write(&summary, out)?);
     progress("summary", 1, 1);
     clock.lap("summary");

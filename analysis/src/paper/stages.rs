@@ -199,30 +199,63 @@ pub struct Designed {
 /// Observer measurement weight of the rig design (module docs, step 3; the paper: 2e-4).
 pub const SPILLOVER_SAFE_RF: f64 = 2.0;
 
-/// The repetitive MPC (+ DRC) of the identified plant and disturbance path (module docs). The
-/// identified plant's patch inputs are DAQ volts (the FRF's reference, the amplifier gain
-/// inside, which is also the scale of the paper's Appendix A plant: the rig's calibration
-/// matched its gains so), so the paper's +-200 V at the patches is a first-move constraint of
-/// `limit / gain` = +-2 V on the design's input.
+/// The two hand-set designs of the study: the rig setting (the module docs, step 3) and the
+/// paper's printed settings (Table 1: `rf = 2e-4`), both on the same identified models.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Setting {
+    /// The paper's settings with the observer slowed to [`SPILLOVER_SAFE_RF`].
+    Rig,
+    /// The paper's settings as printed.
+    Printed,
+}
+
+/// The design settings of `setting` for the rig (module docs, step 3), with the internal model of
+/// the generator's first oscillatory mode.
+pub fn rig_config(
+    rig: &RigConfig,
+    generator: &StateSpace,
+    setting: Setting,
+) -> Result<DesignConfig, StageError> {
+    let defaults = DesignConfig::default();
+    let mut config = DesignConfig {
+        internal_model: first_oscillatory_mode(generator, defaults.ts)?,
+        ..defaults
+    };
+    let gain = rig.amplifier.gain;
+    config.constraints.umax = vec![rig.amplifier.limit_v / gain];
+    config.mpc.r_weight *= gain * gain;
+    if setting == Setting::Rig {
+        config.observer.rf = SPILLOVER_SAFE_RF;
+    }
+    Ok(config)
+}
+
+/// The repetitive MPC (+ DRC) of the identified plant and disturbance path (module docs), in the
+/// rig setting. The identified plant's patch inputs are DAQ volts (the FRF's reference, the
+/// amplifier gain inside, which is also the scale of the paper's Appendix A plant: the rig's
+/// calibration matched its gains so), so the paper's +-200 V at the patches is a first-move
+/// constraint of `limit / gain` = +-2 V on the design's input.
 pub fn design(
     rig: &RigConfig,
     plant: &StateSpace,
     disturbance_path: &StateSpace,
+) -> Result<Designed, StageError> {
+    design_as(rig, plant, disturbance_path, Setting::Rig)
+}
+
+/// [`design`] in either [`Setting`].
+pub fn design_as(
+    rig: &RigConfig,
+    plant: &StateSpace,
+    disturbance_path: &StateSpace,
+    setting: Setting,
 ) -> Result<Designed, StageError> {
     let generator =
         disturbance_generator(disturbance_path).map_err(|source| StageError::Model {
             which: "disturbance generator",
             source,
         })?;
-    let defaults = DesignConfig::default();
-    let mut config = DesignConfig {
-        internal_model: first_oscillatory_mode(&generator, defaults.ts)?,
-        ..defaults
-    };
-    let gain = rig.amplifier.gain;
-    config.constraints.umax = vec![rig.amplifier.limit_v / gain];
-    config.mpc.r_weight *= gain * gain;
-    config.observer.rf = SPILLOVER_SAFE_RF;
+    let config = rig_config(rig, &generator, setting)?;
     let design = RepetitiveDesign::new(plant, &generator, &config)?;
     Ok(Designed { generator, design })
 }

@@ -1,14 +1,16 @@
 //! [`Summary`]: everything `summary.json` holds.
 
 use super::claims::{claims, Claim};
+use super::comparison::{design_comparison, DesignComparison};
 use super::sections::{
     baseline_summary, design_summary, ident_summary, scenario_summary, sig, BaselineSummary,
     DesignSummary, IdentSummary, ScenarioSummary, TruthMode,
 };
-use crate::experiments::{ExperimentContext, ExperimentError};
+use crate::experiments::{ExperimentContext, ExperimentError, Scenario};
+use crate::paper::designs::{Candidate, Compared};
 use crate::paper::figure_set::FIGURES;
 use crate::paper::outcome::ScenarioOutcome;
-use crate::paper::stages::{Designed, IdentifiedModel, Measured};
+use crate::paper::stages::{IdentifiedModel, Measured};
 use serde::Serialize;
 
 /// Everything `summary.json` holds (module documentation).
@@ -21,6 +23,9 @@ pub struct Summary {
     pub baselines: BaselineSummary,
     pub scenarios: Vec<ScenarioSummary>,
     pub claims: Vec<Claim>,
+    /// The rig setting (the design above), the paper's printed settings and the tuned design,
+    /// each through every scenario ([`crate::paper::designs`]).
+    pub designs: Vec<DesignComparison>,
     /// The figure files (PNG and SVG of each stem).
     pub figures: Vec<String>,
 }
@@ -31,9 +36,10 @@ impl Summary {
         measured: &Measured,
         plant: &IdentifiedModel,
         dist: &IdentifiedModel,
-        designed: &Designed,
+        rig: &Candidate,
         ctx: &ExperimentContext,
         outcomes: &[ScenarioOutcome],
+        compared: &[Compared],
     ) -> Result<Self, ExperimentError> {
         let truth: Vec<TruthMode> = measured
             .truth
@@ -47,16 +53,25 @@ impl Summary {
             .collect();
         let scenarios: Vec<ScenarioSummary> = outcomes.iter().map(scenario_summary).collect();
         let u_max = ctx.setup().u_max;
-        let design = design_summary(designed);
+        let design = design_summary(&rig.designed);
         let claims = claims(&scenarios, &design, u_max);
+        let mut designs = vec![design_comparison(rig, ctx, outcomes)?];
+        for c in compared {
+            designs.push(design_comparison(
+                &c.candidate,
+                c.context_of(Scenario::Saturation),
+                &c.outcomes,
+            )?);
+        }
         Ok(Summary {
-            format: "avc-paper-summary-2",
+            format: "avc-paper-summary-3",
             identification: vec![ident_summary(plant, &truth), ident_summary(dist, &truth)],
             truth_modes: truth,
             design,
             baselines: baseline_summary(ctx)?,
             claims,
             scenarios,
+            designs,
             figures: FIGURES
                 .iter()
                 .flat_map(|f| [format!("{}.png", f.stem), format!("{}.svg", f.stem)])

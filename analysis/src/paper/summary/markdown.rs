@@ -1,6 +1,7 @@
 //! `summary.md`: the numbers of [`Summary`] as tables (no wall-clock number: those go to
 //! `timing.json` and the terminal, so the committed report stays the same on every machine).
 
+use super::comparison::comparison_markdown;
 use super::document::Summary;
 use super::sections::{ScenarioSummary, NOMINAL_BAND_HZ};
 use crate::evaluate::{AWAY_BANDS_HZ, COHERENCE_REQUIRED};
@@ -197,6 +198,7 @@ impl Summary {
         }
         coherence_markdown(w, &self.scenarios);
         worst_amplification_markdown(w, &self.scenarios);
+        comparison_markdown(w, &self.designs);
         let _ = writeln!(w, "## Figures\n");
         for f in FIGURES {
             let _ = writeln!(w, "- `{}.png` / `.svg`: {}", f.stem, f.title);

@@ -42,6 +42,7 @@
 //! `summary.md` also states the worst amplification of every controller in every scenario.
 
 mod claims;
+mod comparison;
 mod document;
 mod markdown;
 mod sections;
@@ -51,6 +52,7 @@ pub use claims::{
     claims, Claim, ATTENUATED_DB, CHIRP_EFFORT_V, CLOSE_TO_ONE, FEWER_VARIABLES_PCT,
     NEARLY_UNDAMPED_DB, PEAK_AT_MODE,
 };
+pub use comparison::DesignComparison;
 pub use document::Summary;
 pub use sections::{
     sig, BaselineSummary, ChannelFit, ControllerSummary, DesignSummary, IdentSummary, ModeDb,

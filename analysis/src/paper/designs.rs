@@ -1,0 +1,316 @@
+//! The three designs `avc paper` compares, each through every scenario with every controller:
+//!
+//! - **rig setting** ([`Setting::Rig`], the report's main design): the paper's Table 1 on the
+//!   identified 6-state plant with the observer slowed (`rf = 2`, [`stages::SPILLOVER_SAFE_RF`]);
+//! - **printed** ([`Setting::Printed`]): the paper's Table 1 as printed (`rf = 2e-4`) on the same
+//!   models;
+//! - **tuned**: the design [`crate::tune`] searches from FRFs measured as the README's pipeline
+//!   measures them ([`TUNE_PLANT`], [`TUNE_DISTURBANCE`]: random-phase multisines, 0–1000 Hz, by
+//!   the controller's own DAQ at the design's period, so the anti-aliasing filter, the delays and
+//!   what folds into the band are in the FRFs), the design plant identified in discrete time,
+//!   the base settings the rig setting's ([`stages::rig_config`]).
+//!
+//! The PID gains of the rig setting serve every design (a baseline does not depend on the MPC);
+//! the LQG weight is matched to each design's MPC, as in the main study. The saturation event
+//! must saturate the design it tests ([`saturation_context`]): a design that damps the first mode
+//! instead of cancelling it stays below the limit in the rig's event (twice the force whose
+//! cancellation takes the whole limit), so it is tested against a limit half of what it needs.
+
+use super::error::PaperError;
+use super::outcome::ScenarioOutcome;
+use super::stages::{self, Designed, IdentifiedModel, Setting};
+use crate::experiments::scenario::SATURATION_OVERLOAD;
+use crate::experiments::{
+    run_scenario, BaselineSettings, ControllerKind, ExperimentContext, Scenario,
+};
+use crate::predict::Sampling;
+use crate::rig::config::RigConfig;
+use crate::rig::excitation::{Band, Grid};
+use crate::rig::measure::{ExcitationPath, Experiment, Rate, Signal};
+use crate::runs::{command_channel, RunSet};
+use crate::tune::{tune, TuneSettings};
+use avc_control::design::{DesignConfig, RepetitiveDesign};
+use avc_ident::spectral::FrfEstimate;
+
+/// The control period of the tuned design's measurements, s (the paper's 500 us).
+pub const CONTROL_PERIOD_S: f64 = 5e-4;
+
+/// The tuned design's plant measurement: every input (piezo1, piezo2, shaker) -> ldv, a full-grid
+/// multisine of 4 periods per block over 0–1000 Hz at the control rate, seed 1 (the README's
+/// `avc rig measure --path plant --band 0:1000 --excitation multisine --control-period 0.0005`).
+pub const TUNE_PLANT: Experiment = Experiment {
+    path: ExcitationPath::Plant,
+    band: Band {
+        f0: 0.0,
+        f1: 1000.0,
+    },
+    signal: Signal::Multisine {
+        grid: Grid::Full,
+        periods: 4,
+    },
+    rate: Rate::Control {
+        ts: CONTROL_PERIOD_S,
+    },
+    seed: 1,
+};
+
+/// The tuned design's disturbance-path measurement: [`TUNE_PLANT`] from the shaker, seed 2.
+pub const TUNE_DISTURBANCE: Experiment = Experiment {
+    path: ExcitationPath::Disturbance,
+    seed: 2,
+    ..TUNE_PLANT
+};
+
+/// Which design.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DesignChoice {
+    Rig,
+    Printed,
+    Tuned,
+}
+
+impl DesignChoice {
+    /// In the order of the report's tables.
+    pub const ALL: [DesignChoice; 3] = [
+        DesignChoice::Rig,
+        DesignChoice::Printed,
+        DesignChoice::Tuned,
+    ];
+
+    /// The short name (`summary.json`, progress).
+    pub fn name(self) -> &'static str {
+        match self {
+            DesignChoice::Rig => "rig",
+            DesignChoice::Printed => "printed",
+            DesignChoice::Tuned => "tuned",
+        }
+    }
+
+    /// The name in tables and legends.
+    pub fn label(self) -> &'static str {
+        match self {
+            DesignChoice::Rig => "rig setting (rf = 2)",
+            DesignChoice::Printed => "paper's printed settings",
+            DesignChoice::Tuned => "tuned (avc tune)",
+        }
+    }
+}
+
+/// What a design's settings are, in words and numbers.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct DesignSettings {
+    /// The design plant: its states, band and domain.
+    pub plant_model: String,
+    pub internal_model: String,
+    pub gamma: f64,
+    pub r_weight: f64,
+    pub rf: f64,
+    /// Extra output weight per design-plant mode (empty: the paper's `Qbar`).
+    pub mode_weights: Vec<f64>,
+    /// The tuner's predicted attenuation of the target modes (dB), for the tuned design.
+    pub predicted_attenuation_db: Option<Vec<f64>>,
+    /// The tuner's predicted worst amplification over 5–800 Hz (dB, Hz), for the tuned design.
+    pub predicted_worst_db: Option<[f64; 2]>,
+}
+
+impl DesignSettings {
+    fn of(config: &DesignConfig, plant_model: String) -> Self {
+        DesignSettings {
+            plant_model,
+            internal_model: config.internal_model.clone(),
+            gamma: config.mpc.gamma,
+            r_weight: config.mpc.r_weight,
+            rf: config.observer.rf,
+            mode_weights: config.mpc.mode_weights.clone(),
+            predicted_attenuation_db: None,
+            predicted_worst_db: None,
+        }
+    }
+}
+
+/// One design made, before its experiments.
+pub struct Candidate {
+    pub choice: DesignChoice,
+    pub designed: Designed,
+    pub settings: DesignSettings,
+}
+
+/// The label of an identified plant: `6 states, 1-250 Hz, continuous`.
+fn plant_label(p: &IdentifiedModel) -> String {
+    format!(
+        "{} states, {}-{} Hz, continuous (Welch H1 at 2048 Hz)",
+        p.spec.order, p.spec.fmin_hz, p.spec.fmax_hz
+    )
+}
+
+/// The rig-setting or printed design on the study's identified models.
+pub fn hand_set(
+    choice: DesignChoice,
+    rig: &RigConfig,
+    plant: &IdentifiedModel,
+    dist: &IdentifiedModel,
+) -> Result<Candidate, PaperError> {
+    let setting = match choice {
+        DesignChoice::Printed => Setting::Printed,
+        _ => Setting::Rig,
+    };
+    let designed = stages::design_as(rig, &plant.model, &dist.model, setting)?;
+    let settings = DesignSettings::of(&designed.design.config, plant_label(plant));
+    Ok(Candidate {
+        choice,
+        designed,
+        settings,
+    })
+}
+
+/// The tuned design (module docs): measure, tune, keep the best design of all.
+pub fn tuned(rig: &RigConfig, base: &DesignConfig) -> Result<Candidate, PaperError> {
+    let plant = TUNE_PLANT.run(rig).map_err(stages::StageError::from)?;
+    let dist = TUNE_DISTURBANCE
+        .run(rig)
+        .map_err(stages::StageError::from)?;
+    let settings = TuneSettings {
+        sampling: Sampling::ControlRate,
+        ..TuneSettings::default()
+    };
+    let result = tune(
+        plant.estimate.frf(),
+        dist.estimate.frf(),
+        base,
+        &settings,
+        &|_, _| {},
+    )?;
+    let best = result.best();
+    let model = &result.models.plants[best.knobs.plant];
+    let mut described = DesignSettings::of(
+        &best.design.config,
+        format!(
+            "{} (fit {:.3}), discrete at {} s (control-rate multisine)",
+            model.label, model.fit, CONTROL_PERIOD_S
+        ),
+    );
+    described.predicted_attenuation_db = Some(best.evaluation.attenuation_db.clone());
+    described.predicted_worst_db = Some([best.evaluation.worst_db, best.evaluation.worst_hz]);
+    Ok(Candidate {
+        choice: DesignChoice::Tuned,
+        designed: Designed {
+            generator: result.models.generator.clone(),
+            design: best.design.clone(),
+        },
+        settings: described,
+    })
+}
+
+/// A design through every scenario.
+pub struct Compared {
+    pub candidate: Candidate,
+    pub ctx: ExperimentContext,
+    /// The saturation scenario's context and limit (V) when it is not `ctx`
+    /// ([`saturation_context`]).
+    pub saturation: Option<(ExperimentContext, f64)>,
+    pub outcomes: Vec<ScenarioOutcome>,
+}
+
+impl Compared {
+    /// The context `scenario` runs on.
+    pub fn context_of(&self, scenario: Scenario) -> &ExperimentContext {
+        match (&self.saturation, scenario) {
+            (Some((c, _)), Scenario::Saturation) => c,
+            _ => &self.ctx,
+        }
+    }
+}
+
+/// The experiments of an alternative design: the rig setting's PID gains, its own LQG.
+pub fn context(
+    rig: &RigConfig,
+    design: &RepetitiveDesign,
+    main: &ExperimentContext,
+) -> Result<ExperimentContext, PaperError> {
+    let baselines = BaselineSettings {
+        pid: Some(main.pid()?.settings.clone()),
+        lqg_output_weight: None,
+    };
+    Ok(ExperimentContext::new(rig, design, &baselines)?)
+}
+
+/// The saturation test of a design (module docs). When its MPC's largest command through the
+/// rig's event, `peak`, stays below the limit `u_max`, the event is run against a limit lowered
+/// to `peak / SATURATION_OVERLOAD` (the amplifier's and the MPC's constraint alike, the design
+/// otherwise unchanged, the shaker force the rig's): the MPC then needs twice the voltage it has,
+/// as in the rig's event, while the beam stays within the LDV's range (raising the force instead
+/// drives the tip past the +-0.2 m/s the LDV measures before the MPC reaches 200 V). Returns the
+/// context of the saturation scenario and its limit (V at the actuator).
+pub fn saturation_context(
+    rig: &RigConfig,
+    design: &RepetitiveDesign,
+    ctx: &ExperimentContext,
+) -> Result<Option<(ExperimentContext, f64)>, PaperError> {
+    let set = run_scenario(
+        ctx,
+        Scenario::Saturation,
+        &[ControllerKind::Mpc],
+        &mut |_, _| {},
+    )?;
+    let u_max = ctx.setup().u_max;
+    let peak = set.run(ControllerKind::Mpc.name()).map_or(0.0, |r| {
+        ctx.setup()
+            .actuators
+            .iter()
+            .filter_map(|a| r.channel(&command_channel(a)).ok())
+            .flat_map(|c| c.iter().map(|v| v.abs()))
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max)
+    });
+    if !(peak > 0.0 && peak < u_max) {
+        return Ok(None);
+    }
+    let limit = peak / SATURATION_OVERLOAD;
+    let scale = limit / u_max;
+    let mut weaker = rig.clone();
+    weaker.amplifier.limit_v = limit;
+    let mut config = design.config.clone();
+    config.constraints.umax.iter_mut().for_each(|u| *u *= scale);
+    let constrained =
+        RepetitiveDesign::new(&design.sources.plant, &design.sources.disturbance, &config)
+            .map_err(stages::StageError::from)?;
+    // the bench sets the event at twice the cancelling force of its limit: keep the rig's force
+    let sat = context(&weaker, &constrained, ctx)?.overloaded(1.0 / scale);
+    Ok(Some((sat, limit)))
+}
+
+/// One scenario's runs of every design side by side: the open loop (of the first design) and
+/// `controller`'s run of each design, named `<controller label>, <design label>`, with their
+/// closed-loop FRFs (for the comparison figures).
+pub fn side_by_side(
+    designs: &[(DesignChoice, &ScenarioOutcome)],
+    controller: &str,
+    controller_label: &str,
+) -> (RunSet, Vec<(String, FrfEstimate)>) {
+    let first = designs[0].1;
+    let mut runs = Vec::new();
+    let mut closed = Vec::new();
+    let mut take = |o: &ScenarioOutcome, from: &str, name: String| {
+        if let Some(r) = o.set.run(from) {
+            runs.push((name.clone(), r.clone()));
+        }
+        if let Some((_, f)) = o.closed.iter().find(|(n, _)| n == from) {
+            closed.push((name, f.clone()));
+        }
+    };
+    take(first, "open", "open".into());
+    for (choice, o) in designs {
+        take(
+            o,
+            controller,
+            format!("{controller_label}, {}", choice.label()),
+        );
+    }
+    (
+        RunSet {
+            manifest: first.set.manifest.clone(),
+            runs,
+        },
+        closed,
+    )
+}
