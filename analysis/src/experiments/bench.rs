@@ -45,6 +45,26 @@ pub struct Bench {
     pub(crate) saturation_force_n: f64,
 }
 
+/// Headroom of the sensor range over the largest open-loop output of the bench's events.
+pub const RANGE_MARGIN: f64 = 1.25;
+
+/// The smallest range of the ladder `base x {1, 2, 5} x 10^k` (k >= 0; a vibrometer decoder's
+/// ranges) that is at least `need`.
+pub fn decoder_range(base: f64, need: f64) -> f64 {
+    if !(need.is_finite() && base > 0.0 && base.is_finite()) {
+        return if need <= base { base } else { f64::INFINITY };
+    }
+    let mut decade = base;
+    loop {
+        for step in [1.0, 2.0, 5.0] {
+            if decade * step >= need {
+                return decade * step;
+            }
+        }
+        decade *= 10.0;
+    }
+}
+
 /// Lines of the log grid on which [`command_scale`] compares gains.
 const SCALE_LINES: usize = 40;
 
@@ -228,7 +248,7 @@ impl Bench {
             .collect();
         let saturation_force_n =
             SATURATION_OVERLOAD * cancelling_force(&plant, &setup.actuators, u_max, &band)?;
-        Ok(Bench {
+        let mut bench = Bench {
             rig: rig.clone(),
             design: design.clone(),
             plant,
@@ -237,7 +257,39 @@ impl Bench {
             modes_hz,
             cancelling_force_n,
             saturation_force_n,
-        })
+        };
+        bench.setup.output_range = bench.event_range()?;
+        Ok(bench)
+    }
+
+    /// The measuring range of the sensors on this bench, m/s: the rig's, or, when the largest
+    /// event the bench runs — the saturation scenario's open loop, twice the force the actuators
+    /// can cancel — drives the output past it, the smallest range of the decoder's 1-2-5 ladder
+    /// above the rig's ([`decoder_range`]) that holds [`RANGE_MARGIN`] times that peak. A lab
+    /// switches the vibrometer's range for such a test; a sensor that clips through the event
+    /// blinds every controller (the measurement check rejects samples at the range), and the
+    /// open loop's clipped output would make every RMS ratio a ratio of clipped signals. The
+    /// loop simulation has no converter quantisation and the sensor noise is in m/s, so only the
+    /// clip moves; the other scenarios stay far inside either range.
+    fn event_range(&self) -> Result<f64, ExperimentError> {
+        let range = self.setup.output_range;
+        if !range.is_finite() {
+            return Ok(range);
+        }
+        let mut unclipped = self.clone();
+        unclipped.setup.output_range = f64::INFINITY;
+        let w = self.disturbance(Scenario::Saturation, None)?;
+        let run = unclipped
+            .closed_loop()?
+            .run(self.open_loop().as_mut(), &[&w])?;
+        let peak = self
+            .setup
+            .measured
+            .iter()
+            .filter_map(|name| run.channel(name))
+            .flat_map(|c| c.iter().map(|v| v.abs()))
+            .fold(0.0, f64::max);
+        Ok(decoder_range(range, RANGE_MARGIN * peak))
     }
 
     /// The simulated plant of the rig with its modes perturbed ([`ModalPerturbation`]): the

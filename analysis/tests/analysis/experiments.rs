@@ -144,6 +144,41 @@ fn baselines_are_tuned_reproducibly() {
     assert!(got > 0.5 * target, "LQG {got} s vs MPC {target} s");
 }
 
+/// The saturation event drives the rig's tip past the LDV's 0.2 m/s: the bench measures it on
+/// the decoder range that holds it (1.25 x the open loop's peak, on the 0.2 x 1-2-5 ladder), so
+/// no controller runs blind through it and the open loop it is judged against is not clipped.
+#[test]
+fn the_saturation_event_stays_inside_the_sensor_range() {
+    use avc_analysis::experiments::bench::{decoder_range, RANGE_MARGIN};
+    assert_eq!(decoder_range(0.2, 0.1), 0.2);
+    assert_eq!(decoder_range(0.2, 0.3), 0.4);
+    assert_eq!(decoder_range(0.2, 2.88), 4.0);
+    assert_eq!(decoder_range(0.2, f64::INFINITY), f64::INFINITY);
+    let ctx = context();
+    let range = ctx.setup().output_range;
+    assert!(range > 0.2, "{range}");
+    let w = ctx.disturbance(Scenario::Saturation, None).unwrap();
+    let run = ctx
+        .closed_loop()
+        .unwrap()
+        .run(
+            ctx.controller(ControllerKind::Open).unwrap().as_mut(),
+            &[&w],
+        )
+        .unwrap();
+    let peak = run
+        .channel("ldv")
+        .unwrap()
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    assert!(
+        peak > 0.2 && RANGE_MARGIN * peak <= range,
+        "{peak} vs {range}"
+    );
+    // the range is the smallest rung that holds it
+    assert!(RANGE_MARGIN * peak > range / 2.5, "{peak} vs {range}");
+}
+
 /// The saturation chirp (6–25 Hz, 2x the cancelling force, compressed to 4 s) and 2 s of
 /// silence on the rig's truth model: the rollout MPC ends at the noise floor, below the open
 /// loop's ringing, and does better than the open loop over the event.
