@@ -33,7 +33,12 @@
 //! for `patience` (net); the MPC keeps running on the applied input (observer, `Gamma^-1`
 //! history) and takes over again after `hold` seconds in which its unconstrained move stayed
 //! within the limits, the hold doubling on every quick re-entry (a persistent overload is not
-//! handed back and forth).
+//! handed back and forth). The hand-over is for the repetitive internal model's limit cycle:
+//! a design without one (`Gamma = 1`) has none and keeps its clamped move. (Measured on the
+//! rig's saturation event with `avc tune`'s design, internal model `none`: clamped move 0.408 x
+//! the open loop's output RMS, with the hand-over 1.086 — the fallback's plant-only observer
+//! inherits the design's `rf = 2e-7`, made for the augmented observer, and chatters on the
+//! noise; 0.51 with `rf = 0.2` in it.)
 
 use super::constraints::InputConstraints;
 pub use super::rollout::SaturationHandling;
@@ -173,6 +178,9 @@ pub struct RepetitiveMpc {
     estimator: DisturbanceEstimator,
     feed_forward: FeedForward,
     fallback: RolloutFallback,
+    /// Whether the design has a repetitive internal model (`Gamma != 1`): only then is the
+    /// fallback handed the actuators (module docs).
+    repetitive: bool,
     guard: MeasurementGuard,
     /// Whether the RLS regression of the coming period may learn (the sample that closed the
     /// last period was accepted).
@@ -276,6 +284,7 @@ impl RepetitiveMpc {
             estimator,
             feed_forward,
             fallback,
+            repetitive: !aug.gamma.roots.is_empty(),
             guard,
             learn: true,
             in_fallback: false,
@@ -422,7 +431,7 @@ impl RepetitiveMpc {
     /// [`MAX_HOLD_DOUBLINGS`] times), a hand-over after a longer MPC spell resets it, so a
     /// persistent overload is not handed back and forth.
     fn select_fallback(&mut self, violated: bool) -> bool {
-        if self.opts.saturation == SaturationHandling::Paper {
+        if self.opts.saturation == SaturationHandling::Paper || !self.repetitive {
             return false;
         }
         self.since_exit = self.since_exit.saturating_add(1);
