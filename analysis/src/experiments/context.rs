@@ -74,19 +74,6 @@ impl ExperimentContext {
         })
     }
 
-    /// The same experiments with the saturation event's force multiplied by `factor`; the PID
-    /// kept, the LQG (matched to the MPC's time in saturation) tuned anew on first use.
-    pub fn overloaded(self, factor: f64) -> ExperimentContext {
-        let mut bench = self.bench;
-        bench.saturation_force_n *= factor;
-        ExperimentContext {
-            bench,
-            baselines: self.baselines,
-            pid: self.pid,
-            lqg: OnceCell::new(),
-        }
-    }
-
     /// The bench the baselines are tuned on.
     pub fn bench(&self) -> &Bench {
         &self.bench

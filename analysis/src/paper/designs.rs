@@ -11,23 +11,17 @@
 //!   the base settings the rig setting's ([`stages::rig_config`]).
 //!
 //! The PID gains of the rig setting serve every design (a baseline does not depend on the MPC);
-//! the LQG weight is matched to each design's MPC, as in the main study. The saturation event
-//! must saturate the design it tests ([`saturation_context`]): a design that damps the first mode
-//! instead of cancelling it stays below the limit in the rig's event (twice the force whose
-//! cancellation takes the whole limit), so it is tested against a limit half of what it needs.
+//! the LQG weight is matched to each design's MPC, as in the main study.
 
 use super::error::PaperError;
 use super::outcome::ScenarioOutcome;
 use super::stages::{self, Designed, IdentifiedModel, Setting};
-use crate::experiments::scenario::SATURATION_OVERLOAD;
-use crate::experiments::{
-    run_scenario, BaselineSettings, ControllerKind, ExperimentContext, Scenario,
-};
+use crate::experiments::{BaselineSettings, ExperimentContext};
 use crate::predict::Sampling;
 use crate::rig::config::RigConfig;
 use crate::rig::excitation::{Band, Grid};
 use crate::rig::measure::{ExcitationPath, Experiment, Rate, Signal};
-use crate::runs::{command_channel, RunSet};
+use crate::runs::RunSet;
 use crate::tune::{tune, TuneSettings};
 use avc_control::design::{DesignConfig, RepetitiveDesign};
 use avc_ident::spectral::FrfEstimate;
@@ -205,20 +199,7 @@ pub fn tuned(rig: &RigConfig, base: &DesignConfig) -> Result<Candidate, PaperErr
 pub struct Compared {
     pub candidate: Candidate,
     pub ctx: ExperimentContext,
-    /// The saturation scenario's context and limit (V) when it is not `ctx`
-    /// ([`saturation_context`]).
-    pub saturation: Option<(ExperimentContext, f64)>,
     pub outcomes: Vec<ScenarioOutcome>,
-}
-
-impl Compared {
-    /// The context `scenario` runs on.
-    pub fn context_of(&self, scenario: Scenario) -> &ExperimentContext {
-        match (&self.saturation, scenario) {
-            (Some((c, _)), Scenario::Saturation) => c,
-            _ => &self.ctx,
-        }
-    }
 }
 
 /// The experiments of an alternative design: the rig setting's PID gains, its own LQG.
@@ -232,51 +213,6 @@ pub fn context(
         lqg_output_weight: None,
     };
     Ok(ExperimentContext::new(rig, design, &baselines)?)
-}
-
-/// The saturation test of a design (module docs). When its MPC's largest command through the
-/// rig's event, `peak`, stays below the limit `u_max`, the event is run against a limit lowered
-/// to `peak / SATURATION_OVERLOAD` (the amplifier's and the MPC's constraint alike, the design
-/// otherwise unchanged, the shaker force the rig's): the MPC then needs twice the voltage it has,
-/// as in the rig's event, while the beam stays within the LDV's range (raising the force instead
-/// drives the tip past the +-0.2 m/s the LDV measures before the MPC reaches 200 V). Returns the
-/// context of the saturation scenario and its limit (V at the actuator).
-pub fn saturation_context(
-    rig: &RigConfig,
-    design: &RepetitiveDesign,
-    ctx: &ExperimentContext,
-) -> Result<Option<(ExperimentContext, f64)>, PaperError> {
-    let set = run_scenario(
-        ctx,
-        Scenario::Saturation,
-        &[ControllerKind::Mpc],
-        &mut |_, _| {},
-    )?;
-    let u_max = ctx.setup().u_max;
-    let peak = set.run(ControllerKind::Mpc.name()).map_or(0.0, |r| {
-        ctx.setup()
-            .actuators
-            .iter()
-            .filter_map(|a| r.channel(&command_channel(a)).ok())
-            .flat_map(|c| c.iter().map(|v| v.abs()))
-            .filter(|v| v.is_finite())
-            .fold(0.0, f64::max)
-    });
-    if !(peak > 0.0 && peak < u_max) {
-        return Ok(None);
-    }
-    let limit = peak / SATURATION_OVERLOAD;
-    let scale = limit / u_max;
-    let mut weaker = rig.clone();
-    weaker.amplifier.limit_v = limit;
-    let mut config = design.config.clone();
-    config.constraints.umax.iter_mut().for_each(|u| *u *= scale);
-    let constrained =
-        RepetitiveDesign::new(&design.sources.plant, &design.sources.disturbance, &config)
-            .map_err(stages::StageError::from)?;
-    // the bench sets the event at twice the cancelling force of its limit: keep the rig's force
-    let sat = context(&weaker, &constrained, ctx)?.overloaded(1.0 / scale);
-    Ok(Some((sat, limit)))
 }
 
 /// One scenario's runs of every design side by side: the open loop (of the first design) and

@@ -133,7 +133,7 @@ pub const FIGURES: [FigureSpec; 24] = [
     ),
     spec(
         "designs_saturation_response",
-        "The three designs: saturation event with the MPC (rollout remedy), the whole 10 s",
+        "The three designs: saturation event with the MPC (hand-over where it has an internal model), 10 s",
     ),
 ];
 

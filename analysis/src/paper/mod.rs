@@ -124,22 +124,21 @@ pub fn run_paper(
         };
         let design = &candidate.designed.design;
         let alt = designs::context(&measured.config, design, &ctx)?;
-        let saturation = designs::saturation_context(&measured.config, design, &alt)?;
-        let mut done = Compared {
-            candidate,
-            ctx: alt,
-            saturation,
-            outcomes: Vec::new(),
-        };
-        done.context_of(Scenario::Saturation).lqg()?;
+        alt.lqg()?;
         progress(&stage, 1, 1);
         clock.lap(&stage);
-        for &s in &Scenario::ALL {
-            let label = format!("{}: {}", choice.name(), s.name());
-            let o = run_one(done.context_of(s), s, &label, &mut clock, progress)?;
-            done.outcomes.push(o);
-        }
-        compared.push(done);
+        let outcomes = Scenario::ALL
+            .iter()
+            .map(|&s| {
+                let label = format!("{}: {}", choice.name(), s.name());
+                run_one(&alt, s, &label, &mut clock, progress)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        compared.push(Compared {
+            candidate,
+            ctx: alt,
+            outcomes,
+        });
     }
 
     let mut files = Vec::new();

@@ -21,24 +21,22 @@ pub struct DesignComparison {
     /// The LQG output weight matched to this design's MPC (its time at the limit in the
     /// saturation event).
     pub lqg_output_weight: f64,
-    /// The actuator limit of the saturation event, V (lowered for a design whose MPC stays below
-    /// the rig's limit through its event, [`crate::paper::designs::saturation_context`]).
-    pub saturation_limit_v: f64,
+    /// The LDV's measuring range of the bench (the decoder range that holds the saturation
+    /// event, [`crate::experiments::Bench`]), m/s.
+    pub ldv_range_m_s: f64,
     pub scenarios: Vec<ScenarioSummary>,
     pub claims: Vec<Claim>,
 }
 
 /// The summary of `candidate` run through `outcomes` on `ctx`.
-/// `saturation` is the saturation scenario's context (the design's limit may be lowered in it,
-/// [`crate::paper::designs::saturation_context`]; the LQG is matched there).
 pub(super) fn design_comparison(
     candidate: &Candidate,
-    saturation: &ExperimentContext,
+    ctx: &ExperimentContext,
     outcomes: &[ScenarioOutcome],
 ) -> Result<DesignComparison, crate::experiments::ExperimentError> {
     let scenarios: Vec<ScenarioSummary> = outcomes.iter().map(scenario_summary).collect();
     let summary = design_summary(&candidate.designed);
-    let claims = claims(&scenarios, &summary, sig(saturation.setup().u_max));
+    let claims = claims(&scenarios, &summary, ctx.setup().u_max);
     let mut settings = candidate.settings.clone();
     let round = |v: &mut Vec<f64>| v.iter_mut().for_each(|x| *x = sig(*x));
     round(&mut settings.mode_weights);
@@ -56,8 +54,8 @@ pub(super) fn design_comparison(
         label: candidate.choice.label(),
         settings,
         summary,
-        lqg_output_weight: sig(saturation.lqg()?.output_weight),
-        saturation_limit_v: sig(saturation.setup().u_max),
+        lqg_output_weight: sig(ctx.lqg()?.output_weight),
+        ldv_range_m_s: sig(ctx.setup().output_range),
         scenarios,
         claims,
     })
@@ -125,14 +123,12 @@ pub(super) fn comparison_markdown(w: &mut String, designs: &[DesignComparison]) 
         w,
         "\nThe MPC of each design (random: attenuation of modes 1/2/3, the worst amplification, \
          FRF RMS over 0–800 Hz closed / open, time at the limit; pulse, chirp: output RMS closed \
-         / open; saturation: the actuator limit of the event (lowered to half the MPC's largest command \
-         for a design whose MPC stays below 200 V through the rig's event, the force kept), output \
-         RMS closed / open of the MPC with the rollout remedy, of the paper's saturation handling and \
+         / open; saturation: the LDV range the bench measures the event on, output RMS closed / open of the MPC with the rollout remedy, of the paper's saturation handling and \
          of the clipped LQG, and the two MPCs' time at the limit):\n"
     );
     let _ = writeln!(
         w,
-        "| design | random modes 1/2/3 (dB) | worst amplification | FRF RMS / open | at limit (s) | pulse RMS / open | chirp RMS / open | saturation limit (V) | saturation: MPC / MPC-paper / LQG | MPC / MPC-paper at limit (s) |\n|---|---|---|---|---|---|---|---|---|---|"
+        "| design | random modes 1/2/3 (dB) | worst amplification | FRF RMS / open | at limit (s) | pulse RMS / open | chirp RMS / open | LDV range (m/s) | saturation: MPC / MPC-paper / LQG | MPC / MPC-paper at limit (s) |\n|---|---|---|---|---|---|---|---|---|---|"
     );
     for d in designs {
         let at = |s: Scenario, k: ControllerKind| find(&d.scenarios, s, k);
@@ -157,13 +153,13 @@ pub(super) fn comparison_markdown(w: &mut String, designs: &[DesignComparison]) 
             |s, k| at(s, k).map_or_else(|| "-".into(), |c| format!("{:.3}", c.saturation_s));
         let _ = writeln!(
             w,
-            "| {} | {modes} | {worst} | {} | {} | {} | {} | {:.1} | {} / {} / {} | {} / {} |",
+            "| {} | {modes} | {worst} | {} | {} | {} | {} | {} | {} / {} / {} | {} / {} |",
             d.label,
             ratio(random.and_then(|c| c.band_rms_ratio)),
             random.map_or_else(|| "-".into(), |c| format!("{:.3}", c.saturation_s)),
             ratio(rms(Scenario::Pulse, ControllerKind::Mpc)),
             ratio(rms(Scenario::Chirp, ControllerKind::Mpc)),
-            d.saturation_limit_v,
+            d.ldv_range_m_s,
             ratio(rms(Scenario::Saturation, ControllerKind::Mpc)),
             ratio(rms(Scenario::Saturation, ControllerKind::MpcPaper)),
             ratio(rms(Scenario::Saturation, ControllerKind::Lqg)),

@@ -6,7 +6,7 @@ use super::sections::{
     baseline_summary, design_summary, ident_summary, scenario_summary, sig, BaselineSummary,
     DesignSummary, IdentSummary, ScenarioSummary, TruthMode,
 };
-use crate::experiments::{ExperimentContext, ExperimentError, Scenario};
+use crate::experiments::{ExperimentContext, ExperimentError};
 use crate::paper::designs::{Candidate, Compared};
 use crate::paper::figure_set::FIGURES;
 use crate::paper::outcome::ScenarioOutcome;
@@ -57,11 +57,7 @@ impl Summary {
         let claims = claims(&scenarios, &design, u_max);
         let mut designs = vec![design_comparison(rig, ctx, outcomes)?];
         for c in compared {
-            designs.push(design_comparison(
-                &c.candidate,
-                c.context_of(Scenario::Saturation),
-                &c.outcomes,
-            )?);
+            designs.push(design_comparison(&c.candidate, &c.ctx, &c.outcomes)?);
         }
         Ok(Summary {
             format: "avc-paper-summary-3",
