@@ -118,7 +118,7 @@ pub fn with_signal_chain(
             } else {
                 wire(name)
             };
-            if name == super::truth::LDV {
+            if name == super::channels::LDV {
                 f = series(&butterworth(2, config.sensors.ldv_lowpass_hz, name)?, &f)?;
             }
             Ok(f)

@@ -4,6 +4,7 @@
 //! - [`beam`]: the analytic Euler–Bernoulli cantilever modes (cancellation-free form);
 //! - [`patches`]: piezo patches (added stiffness and mass, bending-moment actuation);
 //! - [`chain`]: the signal chain around the structure (amplifier, decoder, anti-aliasing);
+//! - [`channels`]: the channel names of the truth model (shared by `chain` and `truth`);
 //! - [`ritz`]: the modes of the beam with patches and shaker attachment (Rayleigh–Ritz);
 //! - [`truth`]: the continuous truth model as a `StateSpace` (inputs patches + shaker, outputs
 //!   LDV, force, acceleration);
@@ -56,6 +57,7 @@
 
 pub mod beam;
 pub mod chain;
+pub mod channels;
 pub mod config;
 pub mod dataset;
 pub mod excitation;

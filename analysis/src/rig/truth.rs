@@ -31,12 +31,7 @@ use avc_ident::connect::ConnectError;
 use avc_ident::lti::{Domain, LtiError, StateSpace};
 use faer::Mat;
 
-/// Output channel names of the truth model.
-pub const LDV: &str = "ldv";
-pub const FORCE: &str = "force";
-pub const ACC: &str = "acc";
-/// Input channel name of the shaker (the patches are named in the configuration).
-pub const SHAKER: &str = "shaker";
+pub use super::channels::{ACC, FORCE, LDV, SHAKER};
 
 /// Why the truth model could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
