@@ -1,81 +1,116 @@
 #!/usr/bin/env python3
-"""No import circle inside a crate (ARCHITECTURE.md, "The rooms of analysis/src"): the file-level
-graph of `crate::`, `super::` and `self::` paths (in `use` trees and in code, comments and
-`#[cfg(test)] mod tests` left out) of each crate's src/ has no cycle. The crate root (lib.rs /
-main.rs) is left out: it only declares and re-exports. Exit 1 and print each circle otherwise.
+"""No import circle inside a crate (ARCHITECTURE.md, "The rooms of analysis/src").
 
-Usage: python3 .ci/import_circles.py analysis/src control/src ident/src src
+The file-level graph of the `crate::`, `super::` and `self::` paths of each crate's `src/` (in
+`use` trees and in code; comments and a trailing `#[cfg(test)] mod tests` left out) must have no
+cycle. A path names the longest module prefix it reaches. The crate root (lib.rs / main.rs) is
+left out: it only declares and re-exports. Prints each circle and exits 1 when there is one.
+
+Usage: python3 .ci/import_circles.py analysis/src control/src ident/src src python/src
 """
 import os
 import re
 import sys
+
+PATH = re.compile(r"\b((?:crate|super|self)(?:::\w+)+)")
+USE_TREE = re.compile(r"use\s+((?:crate|super|self)(?:::\w+)*)::\{([^;]*)\};", re.S)
+
+
 def modules(src):
-    mods={}
-    for root,_,files in os.walk(src):
-        for f in files:
-            if not f.endswith('.rs'): continue
-            p=os.path.join(root,f); rel=os.path.relpath(p,src)[:-3].split(os.sep)
-            if rel[-1] in ('mod','lib','main'): rel=rel[:-1]
-            if rel and rel[-1]=='tests': continue
-            mods[tuple(rel)]=p
+    """Module path (tuple of names) -> file, for every .rs file under `src`."""
+    mods = {}
+    for root, _, files in os.walk(src):
+        for name in files:
+            if not name.endswith(".rs"):
+                continue
+            path = os.path.join(root, name)
+            parts = os.path.relpath(path, src)[:-3].split(os.sep)
+            if parts[-1] in ("mod", "lib", "main"):
+                parts = parts[:-1]
+            if parts and parts[-1] == "tests":
+                continue
+            mods[tuple(parts)] = path
     return mods
-def strip_tests(text):
-    text="\n".join(l for l in text.split("\n") if not l.strip().startswith("//"))
-    i=text.find('#[cfg(test)]\nmod tests')
-    return text if i<0 else text[:i]
-def resolve(mods, path):
-    # longest prefix that is a module
-    for k in range(len(path),-1,-1):
-        if tuple(path[:k]) in mods: return tuple(path[:k])
-    return None
-def paths_in(text):
-    out=[]
-    # expand use trees roughly: take prefix before '{'
-    for m in re.finditer(r'\b((?:crate|super|self)(?:::\w+)+)', text):
-        out.append(m.group(1).split('::'))
-    for m in re.finditer(r'use\s+((?:crate|super|self)(?:::\w+)*)::\{([^;]*)\};', text, re.S):
-        base=m.group(1).split('::')
-        for item in re.findall(r'\b(\w+)(?:::\w+)*', m.group(2)):
-            out.append(base+[item])
+
+
+def code(text):
+    """The text without comment lines and without the unit-test module at its end."""
+    text = "\n".join(l for l in text.split("\n") if not l.strip().startswith("//"))
+    end = text.find("#[cfg(test)]\nmod tests")
+    return text if end < 0 else text[:end]
+
+
+def paths(text):
+    """Every path the text names, as lists of segments (use trees expanded one level)."""
+    out = [m.group(1).split("::") for m in PATH.finditer(text)]
+    for m in USE_TREE.finditer(text):
+        base = m.group(1).split("::")
+        out += [base + [item] for item in re.findall(r"\b(\w+)(?:::\w+)*", m.group(2))]
     return out
+
+
+def absolute(here, path):
+    """`path` (starting with crate, self or super) seen from module `here`, from the crate root."""
+    if path[0] == "crate":
+        return path[1:]
+    if path[0] == "self":
+        return list(here) + path[1:]
+    base, i = list(here), 0
+    while i < len(path) and path[i] == "super":
+        base, i = base[:-1], i + 1
+    return base + path[i:]
+
+
 def graph(src):
-    mods=modules(src); g={k:set() for k in mods}
-    for mod,p in mods.items():
-        text=strip_tests(open(p).read())
-        is_dir=os.path.basename(p) in ('mod.rs','lib.rs','main.rs')
-        here=list(mod) if is_dir else list(mod)  # module path of this file
-        for path in paths_in(text):
-            if path[0]=='crate': full=path[1:]
-            elif path[0]=='self': full=here+path[1:]
-            else:
-                base=here[:]
-                i=0
-                while i<len(path) and path[i]=='super': base=base[:-1]; i+=1
-                full=base+path[i:]
-            t=resolve(mods, full)
-            if t is not None and t!=mod and not (len(t)<len(mod) and mod[:len(t)]==t and t==()):
-                g[mod].add(t)
-    return g
-def sccs(g):
-    idx={}; low={}; st=[]; on=set(); res=[]; c=[0]
+    mods = modules(src)
+    edges = {m: set() for m in mods}
+    for mod, file in mods.items():
+        for path in paths(code(open(file, encoding="utf-8").read())):
+            full = absolute(mod, path)
+            target = next(
+                (tuple(full[:k]) for k in range(len(full), 0, -1) if tuple(full[:k]) in mods),
+                None,
+            )
+            if target is not None and target != mod:
+                edges[mod].add(target)
+    return edges
+
+
+def circles(edges):
+    """Strongly connected components of more than one module (Tarjan)."""
+    index, low, stack, on, out = {}, {}, [], set(), []
     sys.setrecursionlimit(10000)
-    def f(v):
-        idx[v]=low[v]=c[0]; c[0]+=1; st.append(v); on.add(v)
-        for w in g[v]:
-            if w not in idx: f(w); low[v]=min(low[v],low[w])
-            elif w in on: low[v]=min(low[v],idx[w])
-        if low[v]==idx[v]:
-            comp=[]
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in edges[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
             while True:
-                w=st.pop(); on.discard(w); comp.append(w)
-                if w==v: break
-            if len(comp)>1: res.append(comp)
-    for v in g:
-        if v not in idx: f(v)
-    return res
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(comp)
+
+    for v in edges:
+        if v not in index:
+            visit(v)
+    return out
+
+
 found = False
 for crate in sys.argv[1:]:
-    for comp in sccs(graph(crate)):
+    for comp in circles(graph(crate)):
         found = True
         print(f"{crate}: import circle " + " <-> ".join("::".join(m) for m in comp))
 sys.exit(1 if found else 0)
