@@ -5,7 +5,9 @@ use super::input::{CsvArg, FormatArg};
 use super::CmdResult;
 use avc_analysis::predict::figure::prediction_figure;
 use avc_analysis::predict::{predict_design, MeasuredLoop, PredictSettings, Sampling};
-use avc_analysis::tune::{tune, Evaluation, Knobs, Reach, TuneResult, TuneSettings, REACH_DB};
+use avc_analysis::tune::{
+    tune, DesignBands, Evaluation, Knobs, Reach, TuneResult, TuneSettings, REACH_DB,
+};
 use avc_control::design::DesignConfig;
 use avc_ident::fsio::{ensure_not_input, write_atomic};
 use avc_ident::import::read_frf;
@@ -64,6 +66,13 @@ pub struct Args {
     /// aliases).
     #[arg(long, default_value = "analyser")]
     sampling: Sampling,
+    /// Design-plant models tried: target (the target band only: the paper's 0-250 Hz model),
+    /// whole (the whole measured band only) or both.
+    #[arg(long, default_value = "both")]
+    design_band: DesignBands,
+    /// Keep the paper's output weight (no mode-dependent weights in the search).
+    #[arg(long)]
+    no_mode_weights: bool,
     /// Output design JSON.
     #[arg(short, long)]
     out: PathBuf,
@@ -118,6 +127,8 @@ pub fn run(a: Args) -> CmdResult {
         amplification_db: a.max_amplification_db,
         margin: a.margin,
         sampling: a.sampling,
+        design_bands: a.design_band,
+        mode_weights: !a.no_mode_weights,
     };
     let read = |p: &Path| {
         read_frf(p, a.format.format, a.csv.delimiter).map_err(|e| format!("{}: {e}", p.display()))

@@ -34,7 +34,8 @@ pub mod search;
 
 pub use models::{resonances, DesignModels};
 pub use search::{
-    tune, Evaluation, Knobs, Reach, TuneProgress, TuneResult, TuneSettings, Tuned, REACH_DB,
+    tune, DesignBands, Evaluation, Knobs, Reach, TuneProgress, TuneResult, TuneSettings, Tuned,
+    REACH_DB,
 };
 
 use crate::paper::stages::StageError;

@@ -40,6 +40,37 @@ pub struct TuneSettings {
     /// hold) or at the control rate (design plants identified in discrete time at the design's
     /// period: what aliases is in them).
     pub sampling: Sampling,
+    /// Which design-plant models the search tries ([`DesignBands`]).
+    pub design_bands: DesignBands,
+    /// Whether the search moves one output weight per design-plant mode (`false`: the paper's
+    /// `Qbar = q C_aug' C_aug`).
+    pub mode_weights: bool,
+}
+
+/// The design-plant models a search tries ([`super::models::DesignModels`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DesignBands {
+    /// The target band only (the paper's 0-250 Hz model).
+    Target,
+    /// The whole measured band only.
+    Whole,
+    /// Both (the default).
+    Both,
+}
+
+impl std::str::FromStr for DesignBands {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "target" => Ok(DesignBands::Target),
+            "whole" => Ok(DesignBands::Whole),
+            "both" => Ok(DesignBands::Both),
+            _ => Err(format!(
+                "unknown design band `{s}` (expected target, whole or both)"
+            )),
+        }
+    }
 }
 
 impl Default for TuneSettings {
@@ -55,6 +86,8 @@ impl Default for TuneSettings {
             amplification_db: 3.0,
             margin: 0.5,
             sampling: Sampling::Analyser,
+            design_bands: DesignBands::Both,
+            mode_weights: true,
         }
     }
 }
@@ -316,7 +349,7 @@ impl Problem<'_> {
         let mut cur_eval = self.evaluate(&start);
         let mut cur = start;
         sweeps.evaluations += 1;
-        let dims = 3 + cur.mode_weights.len();
+        let dims = dimensions(&cur, self.settings);
         for _ in 0..MAX_PASSES {
             let mut changed = false;
             for dim in 0..dims {
@@ -344,9 +377,19 @@ impl Problem<'_> {
     }
 }
 
+/// The settings a descent from `k` moves: gamma, the input weight, `rf` and, when the settings
+/// allow, one output weight per design-plant mode.
+fn dimensions(k: &Knobs, settings: &TuneSettings) -> usize {
+    3 + if settings.mode_weights {
+        k.mode_weights.len()
+    } else {
+        0
+    }
+}
+
 /// The sweeps of a descent from `k` at most.
-fn sweeps_of(k: &Knobs) -> usize {
-    MAX_PASSES * (3 + k.mode_weights.len())
+fn sweeps_of(k: &Knobs, settings: &TuneSettings) -> usize {
+    MAX_PASSES * dimensions(k, settings)
 }
 
 /// The values of setting `dim` around `k` (`dim` 0: gamma, 1: r_scale, 2: rf, 3..: mode weights).
@@ -418,22 +461,33 @@ pub fn tune(
         settings,
         focus: None,
     };
+    let last = models.plants.len() - 1;
+    let tried = |i: usize| match settings.design_bands {
+        DesignBands::Target => i == 0,
+        DesignBands::Whole => i == last,
+        DesignBands::Both => true,
+    };
     let starts: Vec<Knobs> = INTERNAL_MODELS
         .iter()
         .flat_map(|im| {
-            models.plants.iter().enumerate().map(|(i, p)| Knobs {
-                plant: i,
-                internal_model: im.to_string(),
-                gamma: base.mpc.gamma,
-                r_scale: 1.0,
-                rf: base.observer.rf,
-                mode_weights: vec![0.0; p.model.nstates() / 2],
-            })
+            models
+                .plants
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| tried(*i))
+                .map(|(i, p)| Knobs {
+                    plant: i,
+                    internal_model: im.to_string(),
+                    gamma: base.mpc.gamma,
+                    r_scale: 1.0,
+                    rf: base.observer.rf,
+                    mode_weights: vec![0.0; p.model.nstates() / 2],
+                })
         })
         .collect();
     let mut sweeps = Sweeps {
         done: 0,
-        total: starts.iter().map(sweeps_of).sum(),
+        total: starts.iter().map(|k| sweeps_of(k, settings)).sum(),
         evaluations: 0,
         progress,
     };
@@ -499,7 +553,7 @@ pub fn tune(
     let weak: Vec<usize> = (0..e.attenuation_db.len())
         .filter(|&j| e.attenuation_db[j] < REACH_DB)
         .collect();
-    sweeps.total = sweeps.done + weak.len() * sweeps_of(&chosen.knobs);
+    sweeps.total = sweeps.done + weak.len() * sweeps_of(&chosen.knobs, settings);
     let reach = weak
         .into_iter()
         .map(|j| {
@@ -607,6 +661,26 @@ mod tests {
             assert_eq!(m.out_of_reach, m.alone_db < REACH_DB);
             assert_eq!(m.alone_modes_db.len(), e.attenuation_db.len());
         }
+    }
+
+    /// The ablation settings: without mode weights every weight stays zero; with the target band
+    /// only, the design plant is the target-band model; the names parse.
+    #[test]
+    fn mode_weights_and_design_bands_can_be_left_out() {
+        let (plant, dist) = (dataset("plant_frf.csv"), dataset("disturbance_frf.csv"));
+        let settings = TuneSettings {
+            mode_weights: false,
+            design_bands: DesignBands::Target,
+            ..narrow()
+        };
+        let r = tune(&plant, &dist, &rig_base(), &settings, &|_, _| {}).unwrap();
+        for (_, t) in &r.per_internal_model {
+            let k = &t.as_ref().unwrap().knobs;
+            assert_eq!(k.plant, 0);
+            assert!(k.mode_weights.iter().all(|&w| w == 0.0), "{k:?}");
+        }
+        assert_eq!("whole".parse::<DesignBands>(), Ok(DesignBands::Whole));
+        assert!("all".parse::<DesignBands>().is_err());
     }
 
     #[test]
