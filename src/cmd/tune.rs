@@ -202,7 +202,7 @@ fn reach_line(m: &Reach) -> String {
         .map(|v| format!("{v:+.1}"))
         .collect::<Vec<_>>()
         .join(" / ");
-    if m.out_of_reach {
+    if m.out_of_reach() {
         format!(
             "  mode at {:.1} Hz: {:+.1} dB; out of reach within these bounds: the same search \
              maximising it alone finds at most {:+.1} dB (target modes then {alone} dB); relax \

@@ -1,7 +1,7 @@
 //! MATLAB v7.3 (HDF5) records through `avc frf`: the H1 of a numeric matrix with a time column
 //! equals scipy's on the same file (h5py); malformed v7.3 files exit 2 without output.
 
-use crate::common::{arg, assert_refused, avc, root, scratch};
+use crate::common::{arg, assert_ran, assert_refused, avc, h1_difference, root, scratch};
 use std::path::PathBuf;
 
 fn mat(name: &str) -> PathBuf {
@@ -29,12 +29,8 @@ fn frf_of_a_v73_matrix_equals_scipy_h1() {
         "-o",
         arg(&out),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let worst = crate::tdms::h1_difference(&out, &mat("rec_v73_h1.csv"));
+    assert_ran(&run);
+    let worst = h1_difference(&out, &mat("rec_v73_h1.csv"));
     assert!(
         worst < 1e-9,
         "largest difference {worst:e} of the largest |H1|"

@@ -1,40 +1,12 @@
 //! TDMS time records through `avc frf`: the H1 equals scipy's on the same file (npTDMS), the
 //! channels are chosen by name or `group/channel`; malformed files exit 2 without output.
 
-use crate::common::{arg, assert_refused, avc, root, scratch};
+use crate::common::{arg, assert_ran, assert_refused, avc, h1_difference, root, scratch};
 use avc_ident::table::Table;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 fn tdms(name: &str) -> PathBuf {
     root().join("ident/tests/data/tdms").join(name)
-}
-
-/// The largest difference between the FRF CSV `ours` and the reference `scipy` over every
-/// pair of the reference, relative to the pair's largest |H|; the grids must be equal.
-pub fn h1_difference(ours: &Path, scipy: &Path) -> f64 {
-    let read = |p: &Path| Table::parse(&std::fs::read_to_string(p).unwrap()).unwrap();
-    let (ours, scipy) = (read(ours), read(scipy));
-    let col = |t: &Table, n: &str| t.columns[t.header.iter().position(|h| h == n).unwrap()].clone();
-    assert_eq!(col(&ours, "freq_hz"), col(&scipy, "freq_hz"));
-    let mut worst = 0.0f64;
-    for pair in scipy.header.iter().filter_map(|h| h.strip_suffix(".re")) {
-        let part = |t: &Table, s: &str| col(t, &format!("{pair}.{s}"));
-        let (re, im, sre, sim) = (
-            part(&ours, "re"),
-            part(&ours, "im"),
-            part(&scipy, "re"),
-            part(&scipy, "im"),
-        );
-        let scale = sre
-            .iter()
-            .zip(&sim)
-            .map(|(a, b)| a.hypot(*b))
-            .fold(0.0, f64::max);
-        for k in 0..re.len() {
-            worst = worst.max((re[k] - sre[k]).hypot(im[k] - sim[k]) / scale);
-        }
-    }
-    worst
 }
 
 #[test]
@@ -54,11 +26,7 @@ fn frf_of_a_tdms_record_equals_scipy_h1() {
         "-o",
         arg(&out),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ran(&run);
     let worst = h1_difference(&out, &tdms("rig_h1.csv"));
     assert!(
         worst < 1e-9,
@@ -83,11 +51,7 @@ fn group_slash_channel_picks_among_groups() {
         "-o",
         arg(&out),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ran(&run);
     let t = Table::parse(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert!(
         t.header.contains(&"B_x/A_x.re".to_string()),

@@ -58,3 +58,44 @@ pub fn assert_refused(out: &Output, needles: &[&str]) -> String {
     }
     err
 }
+
+/// A run that succeeded (exit 0; its stderr in the message otherwise). Returns stdout.
+pub fn assert_ran(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The largest difference between the FRF CSV `ours` and the reference `scipy` over every
+/// pair of the reference, relative to the pair's largest |H|; the grids must be equal.
+pub fn h1_difference(ours: &Path, scipy: &Path) -> f64 {
+    let read =
+        |p: &Path| avc_ident::table::Table::parse(&std::fs::read_to_string(p).unwrap()).unwrap();
+    let (ours, scipy) = (read(ours), read(scipy));
+    let col = |t: &avc_ident::table::Table, n: &str| {
+        t.columns[t.header.iter().position(|h| h == n).unwrap()].clone()
+    };
+    assert_eq!(col(&ours, "freq_hz"), col(&scipy, "freq_hz"));
+    let mut worst = 0.0f64;
+    for pair in scipy.header.iter().filter_map(|h| h.strip_suffix(".re")) {
+        let part = |t: &avc_ident::table::Table, s: &str| col(t, &format!("{pair}.{s}"));
+        let (re, im, sre, sim) = (
+            part(&ours, "re"),
+            part(&ours, "im"),
+            part(&scipy, "re"),
+            part(&scipy, "im"),
+        );
+        let scale = sre
+            .iter()
+            .zip(&sim)
+            .map(|(a, b)| a.hypot(*b))
+            .fold(0.0, f64::max);
+        for k in 0..re.len() {
+            worst = worst.max((re[k] - sre[k]).hypot(im[k] - sim[k]) / scale);
+        }
+    }
+    worst
+}

@@ -16,7 +16,7 @@
 use super::error::PaperError;
 use super::outcome::ScenarioOutcome;
 use super::stages::{self, Designed, IdentifiedModel, Setting};
-use crate::experiments::{BaselineSettings, ExperimentContext};
+use crate::experiments::{BaselineSettings, ControllerKind, ExperimentContext};
 use crate::predict::Sampling;
 use crate::rig::config::RigConfig;
 use crate::rig::excitation::{Band, Grid};
@@ -132,21 +132,34 @@ pub struct Candidate {
 /// The label of an identified plant: `6 states, 1-250 Hz, continuous`.
 fn plant_label(p: &IdentifiedModel) -> String {
     format!(
-        "{} states, {}-{} Hz, continuous (Welch H1 at 2048 Hz)",
-        p.spec.order, p.spec.fmin_hz, p.spec.fmax_hz
+        "{} states, {}-{} Hz, continuous (Welch H1 at {} Hz)",
+        p.spec.order,
+        p.spec.fmin_hz,
+        p.spec.fmax_hz,
+        Rate::Analyser.fs_hz()
     )
 }
 
-/// The rig-setting or printed design on the study's identified models.
-pub fn hand_set(
+/// The design `choice` on the study's identified models (the tuned one from its own
+/// measurements, [`tuned`], with the rig setting's settings as its base).
+pub fn candidate(
     choice: DesignChoice,
     rig: &RigConfig,
     plant: &IdentifiedModel,
     dist: &IdentifiedModel,
 ) -> Result<Candidate, PaperError> {
     let setting = match choice {
+        DesignChoice::Rig => Setting::Rig,
         DesignChoice::Printed => Setting::Printed,
-        _ => Setting::Rig,
+        DesignChoice::Tuned => {
+            let generator = stages::disturbance_generator(&dist.model).map_err(|source| {
+                stages::StageError::Model {
+                    which: "disturbance generator",
+                    source,
+                }
+            })?;
+            return tuned(rig, &stages::rig_config(rig, &generator, Setting::Rig)?);
+        }
     };
     let designed = stages::design_as(rig, &plant.model, &dist.model, setting)?;
     let settings = DesignSettings::of(&designed.design.config, plant_label(plant));
@@ -220,8 +233,7 @@ pub fn context(
 /// closed-loop FRFs (for the comparison figures).
 pub fn side_by_side(
     designs: &[(DesignChoice, &ScenarioOutcome)],
-    controller: &str,
-    controller_label: &str,
+    controller: ControllerKind,
 ) -> (RunSet, Vec<(String, FrfEstimate)>) {
     let first = designs[0].1;
     let mut runs = Vec::new();
@@ -234,12 +246,13 @@ pub fn side_by_side(
             closed.push((name, f.clone()));
         }
     };
-    take(first, "open", "open".into());
+    let open = ControllerKind::Open.name();
+    take(first, open, open.into());
     for (choice, o) in designs {
         take(
             o,
-            controller,
-            format!("{controller_label}, {}", choice.label()),
+            controller.name(),
+            format!("{}, {}", controller.label(), choice.label()),
         );
     }
     (

@@ -168,7 +168,7 @@ fn designs(
         })?;
         all.push((c.candidate.choice, o));
     }
-    Ok(side_by_side(&all, Mpc.name(), Mpc.label()))
+    Ok(side_by_side(&all, Mpc))
 }
 
 /// The run names of a side-by-side set, in its order.

@@ -83,7 +83,7 @@ pub fn run_paper(
     clock.lap("identify");
 
     progress("design", 0, 1);
-    let rig = designs::hand_set(DesignChoice::Rig, &measured.config, &plant, &dist)?;
+    let rig = designs::candidate(DesignChoice::Rig, &measured.config, &plant, &dist)?;
     let designed = &rig.designed;
     progress("design", 1, 1);
     clock.lap("design");
@@ -111,17 +111,7 @@ pub fn run_paper(
     for choice in [DesignChoice::Printed, DesignChoice::Tuned] {
         let stage = format!("{}: design", choice.name());
         progress(&stage, 0, 1);
-        let candidate = match choice {
-            DesignChoice::Tuned => {
-                let base = stages::rig_config(
-                    &measured.config,
-                    &designed.generator,
-                    stages::Setting::Rig,
-                )?;
-                designs::tuned(&measured.config, &base)?
-            }
-            _ => designs::hand_set(choice, &measured.config, &plant, &dist)?,
-        };
+        let candidate = designs::candidate(choice, &measured.config, &plant, &dist)?;
         let design = &candidate.designed.design;
         let alt = designs::context(&measured.config, design, &ctx)?;
         alt.lqg()?;

@@ -221,8 +221,13 @@ pub struct Reach {
     pub alone_db: f64,
     /// Every target mode's predicted attenuation in that design (dB).
     pub alone_modes_db: Vec<f64>,
-    /// `alone_db < REACH_DB`.
-    pub out_of_reach: bool,
+}
+
+impl Reach {
+    /// Even the search for this mode alone cannot lift it to [`REACH_DB`].
+    pub fn out_of_reach(&self) -> bool {
+        self.alone_db < REACH_DB
+    }
 }
 
 /// The outcome of a tuning.
@@ -572,7 +577,6 @@ pub fn tune(
                 attenuation_db: e.attenuation_db[j],
                 alone_db,
                 alone_modes_db: a.attenuation_db,
-                out_of_reach: alone_db < REACH_DB,
             }
         })
         .collect();
@@ -658,7 +662,6 @@ mod tests {
         assert_eq!(r.reach.len(), weak);
         for m in &r.reach {
             assert!(m.alone_db >= m.attenuation_db - 1e-9, "{m:?}");
-            assert_eq!(m.out_of_reach, m.alone_db < REACH_DB);
             assert_eq!(m.alone_modes_db.len(), e.attenuation_db.len());
         }
     }

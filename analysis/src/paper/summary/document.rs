@@ -1,10 +1,10 @@
 //! [`Summary`]: everything `summary.json` holds.
 
-use super::claims::{claims, Claim};
+use super::claims::Claim;
 use super::comparison::{design_comparison, DesignComparison};
 use super::sections::{
-    baseline_summary, design_summary, ident_summary, scenario_summary, sig, BaselineSummary,
-    DesignSummary, IdentSummary, ScenarioSummary, TruthMode,
+    baseline_summary, ident_summary, sig, BaselineSummary, DesignSummary, IdentSummary,
+    ScenarioSummary, TruthMode,
 };
 use crate::experiments::{ExperimentContext, ExperimentError};
 use crate::paper::designs::{Candidate, Compared};
@@ -51,11 +51,14 @@ impl Summary {
                 zeta: sig(*z),
             })
             .collect();
-        let scenarios: Vec<ScenarioSummary> = outcomes.iter().map(scenario_summary).collect();
-        let u_max = ctx.setup().u_max;
-        let design = design_summary(&rig.designed);
-        let claims = claims(&scenarios, &design, u_max);
-        let mut designs = vec![design_comparison(rig, ctx, outcomes)?];
+        // the rig setting is the report's main design: its comparison entry holds the numbers
+        let main = design_comparison(rig, ctx, outcomes)?;
+        let (design, scenarios, claims) = (
+            main.summary.clone(),
+            main.scenarios.clone(),
+            main.claims.clone(),
+        );
+        let mut designs = vec![main];
         for c in compared {
             designs.push(design_comparison(&c.candidate, &c.ctx, &c.outcomes)?);
         }
