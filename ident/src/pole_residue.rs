@@ -97,6 +97,25 @@ impl PoleResidue {
         })
     }
 
+    /// The same residues and feedthrough with other poles (`poles[i]` replacing
+    /// [`PoleResidue::poles`]`[i]`): a model whose modes moved while their shapes stayed, for
+    /// instance frequencies and damping perturbed. `None` in the Hessenberg fallback (no
+    /// residues) or when the count differs.
+    pub fn with_poles(&self, poles: &[Complex64]) -> Option<PoleResidue> {
+        match &self.form {
+            Form::Modal { residues } if poles.len() == self.poles.len() => Some(PoleResidue {
+                poles: poles.to_vec(),
+                d: self.d.clone(),
+                p: self.p,
+                m: self.m,
+                form: Form::Modal {
+                    residues: residues.clone(),
+                },
+            }),
+            _ => None,
+        }
+    }
+
     /// The eigenvalues of `A` (unsorted).
     pub fn poles(&self) -> &[Complex64] {
         &self.poles

@@ -6,7 +6,8 @@ use super::CmdResult;
 use avc_analysis::predict::figure::prediction_figure;
 use avc_analysis::predict::{predict_design, MeasuredLoop, PredictSettings, Sampling};
 use avc_analysis::tune::{
-    tune, DesignBands, Evaluation, Knobs, Reach, TuneResult, TuneSettings, REACH_DB,
+    robust::ROBUST_CASES, tune, DesignBands, Evaluation, Knobs, Reach, TuneResult, TuneSettings,
+    REACH_DB,
 };
 use avc_control::design::DesignConfig;
 use avc_ident::fsio::{ensure_not_input, write_atomic};
@@ -73,6 +74,11 @@ pub struct Args {
     /// Keep the paper's output weight (no mode-dependent weights in the search).
     #[arg(long)]
     no_mode_weights: bool,
+    /// Require the design to stay stable on the measured FRF with every mode's damping halved
+    /// and its frequency shifted by -5 / 0 / +5 % (through the whole-band model); without it
+    /// the verdict is printed, not required.
+    #[arg(long)]
+    robust: bool,
     /// Output design JSON.
     #[arg(short, long)]
     out: PathBuf,
@@ -129,6 +135,7 @@ pub fn run(a: Args) -> CmdResult {
         sampling: a.sampling,
         design_bands: a.design_band,
         mode_weights: !a.no_mode_weights,
+        robust: a.robust,
     };
     let read = |p: &Path| {
         read_frf(p, a.format.format, a.csv.delimiter).map_err(|e| format!("{}: {e}", p.display()))
@@ -220,6 +227,18 @@ fn reach_line(m: &Reach) -> String {
     }
 }
 
+/// The robustness verdict of a design ([`Evaluation::unstable_perturbed`]).
+fn robustness(unstable: Option<usize>, cases: usize) -> String {
+    match unstable {
+        None => "robustness not checked".into(),
+        Some(0) => "stays stable with the damping halved at -5 / 0 / +5 % frequency".into(),
+        Some(n) => format!(
+            "predicted UNSTABLE in {n} of {cases} cases with the damping halved at -5 / 0 / +5 % \
+             frequency (--robust asks for a design that is not)"
+        ),
+    }
+}
+
 fn print_result(r: &TuneResult) {
     println!(
         "target modes (Hz): {}; {} candidates evaluated",
@@ -239,7 +258,8 @@ fn print_result(r: &TuneResult) {
                 let k = &t.knobs;
                 println!(
                     "  internal model `{im}`{}: {} | gamma {}, r x{}, rf {:e}, mode weights {:?} | \
-                     attenuation (dB) {} | worst {:+.1} dB at {:.1} Hz, margin {:.3}, FRF RMS {:.3} x open",
+                     attenuation (dB) {} | worst {:+.1} dB at {:.1} Hz, margin {:.3}, FRF RMS {:.3} x open | \
+                     {}",
                     if e.feasible { "" } else { " (INFEASIBLE)" },
                     r.models.plants[k.plant].label,
                     k.gamma,
@@ -254,7 +274,8 @@ fn print_result(r: &TuneResult) {
                     e.worst_db,
                     e.worst_hz,
                     e.margin,
-                    e.rms_ratio
+                    e.rms_ratio,
+                    robustness(e.unstable_perturbed, ROBUST_CASES.len())
                 );
             }
         }
@@ -286,7 +307,7 @@ fn write_report(
         })
         .collect();
     let report = Report {
-        format: "avc-tune-2",
+        format: "avc-tune-3",
         settings,
         target_modes_hz: &r.models.target_modes_hz,
         plant_modes_hz: &r.models.plant_modes_hz,

@@ -24,12 +24,18 @@
 //!    [`TuneSettings::amplification_db`]. Among feasible designs the largest smallest attenuation
 //!    of the target modes wins (then the smaller FRF RMS ratio); among infeasible
 //!    ones the smallest violation.
+//!    With [`TuneSettings::robust`] a design that meets these bounds must also stay stable on
+//!    the measured FRF with every mode's damping halved and the frequencies shifted by -5 / 0 /
+//!    +5 % ([`robust`]: the shift computed from the whole-band model), the descent continued
+//!    from the nominal optimum; without it the best designs are still checked and the verdict
+//!    reported ([`Evaluation::unstable_perturbed`]).
 //! 4. **Reach** ([`Reach`]): each target mode the best design attenuates by less than
 //!    [`REACH_DB`] is searched alone (the same descent from the best design, that mode's
 //!    attenuation maximised under the same bounds): a mode even that cannot lift to
 //!    [`REACH_DB`] is named out of reach of the bench; otherwise it was traded for the others.
 
 pub mod models;
+pub mod robust;
 pub mod search;
 
 pub use models::{resonances, DesignModels};

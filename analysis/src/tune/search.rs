@@ -1,6 +1,7 @@
 //! The coordinate-descent search of `avc tune` (module documentation of [`super`]).
 
 use super::models::DesignModels;
+use super::robust::robust_loops;
 use super::TuneError;
 use crate::predict::{predict_design, MeasuredLoop, PredictSettings, Sampling};
 use avc_control::design::{DesignConfig, RepetitiveDesign};
@@ -20,6 +21,9 @@ const MODE_WEIGHTS: [f64; 8] = [0.0, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6];
 const MAX_PASSES: usize = 4;
 /// The internal-model choices: the paper's repetitive MPC and the MPC without it.
 pub const INTERNAL_MODELS: [&str; 2] = ["first-mode", "none"];
+/// The violation of a design that meets the nominal bounds but not the robustness check (less
+/// than a nominally unstable one's 100).
+const ROBUST_VIOLATION: f64 = 50.0;
 /// A target mode the best design attenuates by less than this (dB, the attenuation a design must
 /// give each mode on the bench) is searched alone ([`Reach`]).
 pub const REACH_DB: f64 = 6.0;
@@ -45,6 +49,10 @@ pub struct TuneSettings {
     /// Whether the search moves one output weight per design-plant mode (`false`: the paper's
     /// `Qbar = q C_aug' C_aug`).
     pub mode_weights: bool,
+    /// Whether a design must also stay stable on the measured FRF with the modes perturbed
+    /// ([`super::robust::ROBUST_CASES`]: damping halved, frequencies -5 / 0 / +5 %); the
+    /// search then descends on from the nominal optimum to the nearest robust design.
+    pub robust: bool,
 }
 
 /// The design-plant models a search tries ([`super::models::DesignModels`]).
@@ -88,6 +96,7 @@ impl Default for TuneSettings {
             sampling: Sampling::Analyser,
             design_bands: DesignBands::Both,
             mode_weights: true,
+            robust: false,
         }
     }
 }
@@ -163,6 +172,11 @@ pub struct Evaluation {
     /// `sigma_min(I - L)` over the lines.
     pub margin: f64,
     pub stable: bool,
+    /// On how many of the perturbed loops ([`super::robust::ROBUST_CASES`]) the predicted loop
+    /// is unstable: checked for a design meeting the nominal bounds when
+    /// [`TuneSettings::robust`] asks, and for the best design of each internal model always;
+    /// `None` when not checked.
+    pub unstable_perturbed: Option<usize>,
     /// FRF RMS ratio closed / open over the judged band.
     pub rms_ratio: f64,
     /// Why the design could not be made, if it could not.
@@ -180,6 +194,7 @@ impl Evaluation {
             worst_hz: f64::NAN,
             margin: 0.0,
             stable: false,
+            unstable_perturbed: None,
             rms_ratio: f64::INFINITY,
             failure: Some(why),
         }
@@ -263,6 +278,8 @@ struct Problem<'a> {
     models: &'a DesignModels,
     base: &'a DesignConfig,
     measured: &'a MeasuredLoop,
+    /// The loops of the robustness check ([`super::robust::ROBUST_CASES`]).
+    perturbed: &'a [MeasuredLoop],
     predict: &'a PredictSettings,
     settings: &'a TuneSettings,
     /// The target mode maximised alone ([`Reach`]); `None`: the smallest over all of them.
@@ -313,8 +330,19 @@ impl Problem<'_> {
                 0.0
             }
             + if p.stable { 0.0 } else { 100.0 };
+        let nominal = violation == 0.0 && min_attenuation_db.is_finite();
+        let unstable_perturbed = (nominal && s.robust).then(|| self.unstable_perturbed(&design));
+        // graded: the share of unstable perturbed loops, then the nominal margin's shortfall
+        // from 1 (a loop farther from the critical point tolerates more)
+        let not_robust = match unstable_perturbed {
+            Some(n) if n > 0 => {
+                ROBUST_VIOLATION * n as f64 / self.perturbed.len() as f64 + (1.0 - margin).max(0.0)
+            }
+            _ => 0.0,
+        };
+        let violation = violation + not_robust;
         Evaluation {
-            feasible: violation == 0.0 && min_attenuation_db.is_finite(),
+            feasible: nominal && not_robust == 0.0,
             violation,
             min_attenuation_db,
             attenuation_db,
@@ -322,9 +350,19 @@ impl Problem<'_> {
             worst_hz: pair.worst.freq_hz,
             margin,
             stable: p.stable,
+            unstable_perturbed,
             rms_ratio: pair.band_rms_ratio,
             failure: None,
         }
+    }
+
+    /// On how many perturbed loops the loop of `design` is predicted unstable (or cannot be
+    /// predicted).
+    fn unstable_perturbed(&self, design: &RepetitiveDesign) -> usize {
+        self.perturbed
+            .iter()
+            .filter(|m| !predict_design(m, design, self.predict).is_ok_and(|p| p.stable))
+            .count()
     }
 
     /// Evaluate `list` on every available core, results in list order.
@@ -453,6 +491,8 @@ pub fn tune(
         },
     )?;
     let measured = MeasuredLoop::for_design(plant, Some(disturbance), &probe, settings.sampling)?;
+    let whole = &models.plants[models.plants.len() - 1].model;
+    let perturbed = robust_loops(plant, disturbance, whole, &probe, settings.sampling)?;
     let predict = PredictSettings {
         modes_hz: models.target_modes_hz.clone(),
         band_hz: settings.judged_hz,
@@ -462,6 +502,7 @@ pub fn tune(
         models: &models,
         base,
         measured: &measured,
+        perturbed: &perturbed,
         predict: &predict,
         settings,
         focus: None,
@@ -496,9 +537,26 @@ pub fn tune(
         evaluations: 0,
         progress,
     };
+    // the nominal optimum first, then (with the robustness check) the descent on from it: the
+    // robust design nearest to the nominal one, not a robust corner reached from the base
+    let nominal_settings = TuneSettings {
+        robust: false,
+        ..settings.clone()
+    };
+    let nominal = Problem {
+        settings: &nominal_settings,
+        ..problem
+    };
     let results: Vec<(Knobs, Evaluation)> = starts
         .into_iter()
-        .map(|start| problem.descend(start, &mut sweeps))
+        .map(|start| {
+            let (k, e) = nominal.descend(start, &mut sweeps);
+            if !settings.robust {
+                (k, e)
+            } else {
+                problem.descend(k, &mut sweeps)
+            }
+        })
         .collect();
     let mut per_internal_model = Vec::new();
     for im in INTERNAL_MODELS {
@@ -509,10 +567,16 @@ pub fn tune(
             }
         }
         let tuned = match best {
-            Some((k, e)) if e.failure.is_none() => problem.design(k).ok().map(|design| Tuned {
-                knobs: k.clone(),
-                design,
-                evaluation: e.clone(),
+            Some((k, e)) if e.failure.is_none() => problem.design(k).ok().map(|design| {
+                let mut evaluation = e.clone();
+                evaluation
+                    .unstable_perturbed
+                    .get_or_insert_with(|| problem.unstable_perturbed(&design));
+                Tuned {
+                    knobs: k.clone(),
+                    design,
+                    evaluation,
+                }
             }),
             _ => None,
         };
@@ -643,6 +707,26 @@ mod tests {
         // deterministic: the same search gives the same design
         let again = tune(&plant, &dist, &rig_base(), &settings, &|_, _| {}).unwrap();
         assert_eq!(again.best().knobs, best.knobs);
+    }
+
+    /// Every best design carries the robustness verdict; asked for, the search returns a
+    /// design stable on every perturbed loop, from no fewer evaluations than the nominal one.
+    #[test]
+    fn the_robust_search_returns_a_design_stable_on_every_perturbed_loop() {
+        let (plant, dist) = (dataset("plant_frf.csv"), dataset("disturbance_frf.csv"));
+        let nominal = tune(&plant, &dist, &rig_base(), &narrow(), &|_, _| {}).unwrap();
+        for (_, t) in &nominal.per_internal_model {
+            assert!(t.as_ref().unwrap().evaluation.unstable_perturbed.is_some());
+        }
+        let settings = TuneSettings {
+            robust: true,
+            ..narrow()
+        };
+        let r = tune(&plant, &dist, &rig_base(), &settings, &|_, _| {}).unwrap();
+        let e = &r.best().evaluation;
+        assert!(e.feasible, "{e:?}");
+        assert_eq!(e.unstable_perturbed, Some(0), "{e:?}");
+        assert!(r.evaluations > nominal.evaluations);
     }
 
     /// Under a tight amplification bound the best design leaves a mode below `REACH_DB`; the
