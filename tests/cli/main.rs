@@ -21,3 +21,4 @@ mod report;
 mod rig;
 mod simulate;
 mod tdms;
+mod tune;
