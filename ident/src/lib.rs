@@ -1,5 +1,6 @@
 //! `avc-ident`: from measurements to models.
 //!
+//! - [`band`]: the frequency [`band::Band`] every crate takes (validated once, JSON `[lo, hi]`);
 //! - [`lti`]: the [`lti::StateSpace`] model, poles and modes, frequency response;
 //! - [`connect`]: series and block-diagonal interconnection of models;
 //! - [`discretize`]: ZOH (Van Loan) and Tustin discretisation, the matrix exponential;
@@ -25,6 +26,7 @@
 //! - [`import`]: FRFs and time records from CSV, UFF or MAT files, by extension or format;
 //! - [`fsio`]: atomic output files; [`message`]: the one-line error message of the front ends.
 
+pub mod band;
 pub mod connect;
 pub mod discretize;
 pub mod freqresp;
