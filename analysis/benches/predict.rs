@@ -13,6 +13,7 @@ use avc_analysis::rig::config::RigConfig;
 use avc_analysis::rig::truth::TruthModel;
 use avc_control::design::{DesignConfig, RepetitiveDesign};
 use avc_control::linear::LinearController;
+use avc_ident::band::Band;
 use avc_ident::frf::Frf;
 use avc_ident::model_io::read_model;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -44,7 +45,7 @@ fn bench(c: &mut Criterion) {
     let measured = MeasuredLoop::for_design(&frf, None, &design, Sampling::Analyser).unwrap();
     let s = PredictSettings {
         modes_hz: vec![16.07, 77.14, 209.6, 416.5, 688.2],
-        band_hz: (5.0, 800.0),
+        band_hz: Band::constant(5.0, 800.0),
         ..PredictSettings::default()
     };
     c.bench_function(

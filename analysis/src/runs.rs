@@ -4,6 +4,7 @@
 //! The same layout serves simulated runs (`avc simulate`) and a user's recorded lab runs, so
 //! both go through the same evaluation (`avc analyze`).
 
+use avc_ident::band::Band;
 use avc_ident::import::{self, Format, ImportError, RecordOptions};
 use avc_ident::record::{write_record, RecordFileError, TimeRecord};
 use std::path::{Path, PathBuf};
@@ -45,12 +46,12 @@ pub struct Manifest {
     /// Natural frequencies (Hz) at which attenuation is reported.
     #[serde(default)]
     pub modes_hz: Vec<f64>,
-    /// The band the disturbance excites, `[f0, f1]` Hz (`avc simulate`: the scenario's, e.g.
+    /// The band the disturbance excites, `[f0, f1]` Hz (a [`Band`] of positive width, closed) (`avc simulate`: the scenario's, e.g.
     /// `[6, 25]` for the saturation chirp). `avc analyze` judges attenuation per mode, the band
     /// RMS ratio and the amplifying bands only inside it; without it, a mode counts as excited
     /// by the open-loop coherence ([`crate::evaluate::mode_excited`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub excitation_hz: Option<[f64; 2]>,
+    pub excitation_hz: Option<Band>,
     /// Free-form provenance (seed, design file, rig settings...).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
@@ -115,10 +116,10 @@ fn check(manifest: &Manifest, runs: &[(String, TimeRecord)], path: &Path) -> Res
             manifest.u_max
         )));
     }
-    if let Some([f0, f1]) = manifest.excitation_hz {
-        if !(f0.is_finite() && f1.is_finite() && 0.0 <= f0 && f0 < f1) {
+    if let Some(band) = manifest.excitation_hz {
+        if band.is_open() || band.width() <= 0.0 {
             return Err(invalid(format!(
-                "excitation_hz must be [f0, f1] with 0 <= f0 < f1, found [{f0}, {f1}]"
+                "excitation_hz must be [f0, f1] with 0 <= f0 < f1, found {band}"
             )));
         }
     }
@@ -268,7 +269,7 @@ mod tests {
             actuators: vec!["piezo1".into(), "piezo2".into()],
             u_max: 200.0,
             modes_hz: vec![16.1],
-            excitation_hz: Some([0.0, 500.0]),
+            excitation_hz: Band::new(0.0, 500.0).ok(),
             description: None,
             faults: Vec::new(),
         };
@@ -302,12 +303,24 @@ mod tests {
         let bad = RunSet {
             manifest: Manifest {
                 output: "acc".into(),
-                ..manifest
+                ..manifest.clone()
             },
             runs: set.runs.clone(),
         };
         let e = write_runs(&bad, &dir).unwrap_err();
         assert!(e.to_string().contains("unknown channel `acc`"), "{e}");
+        // a reversed excitation band is refused as the manifest is read, the file named
+        let reversed = serde_json::to_string(&manifest)
+            .unwrap()
+            .replace("[0.0,500.0]", "[500.0,0.0]");
+        std::fs::write(dir.join("manifest.json"), reversed).unwrap();
+        let e = read_runs(&dir, Format::Auto, &RecordOptions::default()).unwrap_err();
+        assert!(matches!(e, RunsError::Manifest { .. }), "{e}");
+        assert!(
+            e.to_string().contains("manifest.json")
+                && e.to_string().contains("lower edge is above"),
+            "{e}"
+        );
         std::fs::write(dir.join("manifest.json"), "{\"scenario\": 3}").unwrap();
         assert!(matches!(
             read_runs(&dir, Format::Auto, &RecordOptions::default()),

@@ -5,6 +5,7 @@
 //!
 //! Run: `cargo bench -p avc-ident --bench lpm`.
 
+use avc_ident::band::Band;
 use avc_ident::lpm::{estimate_frf_lpm, LpmConfig};
 use avc_ident::record::TimeRecord;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -51,8 +52,7 @@ fn bench(c: &mut Criterion) {
                 &["piezo1", "piezo2", "shaker"],
                 &["ldv"],
                 &config,
-                None,
-                None,
+                Band::ALL,
             )
             .expect("lpm")
         })
@@ -64,8 +64,7 @@ fn bench(c: &mut Criterion) {
                 &["piezo1", "piezo2", "shaker"],
                 &["ldv"],
                 &config,
-                Some(1.0),
-                Some(250.0),
+                Band::new(1.0, 250.0).unwrap(),
             )
             .expect("lpm")
         })

@@ -5,6 +5,7 @@
 //!
 //! Run: `cargo bench -p avc-ident --bench refine`.
 
+use avc_ident::band::Band;
 use avc_ident::frf::read_frf;
 use avc_ident::refine::{refine, RefineOptions};
 use avc_ident::subspace::{
@@ -17,7 +18,7 @@ fn bench(c: &mut Criterion) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../datasets/rig/plant_frf.csv");
     let frf = read_frf(std::path::Path::new(path))
         .expect("plant FRF")
-        .band(0.0, 250.0)
+        .band(Band::new(0.0, 250.0).unwrap())
         .expect("band");
     let data = FrfData {
         freqs_hz: frf.freqs_hz(),

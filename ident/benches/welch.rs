@@ -5,6 +5,7 @@
 //!
 //! Run: `cargo bench -p avc-ident --bench welch`, then `python3 ident/benches/welch_scipy.py`.
 
+use avc_ident::band::Band;
 use avc_ident::record::TimeRecord;
 use avc_ident::spectral::{estimate_frf, Detrend, Estimator, Overlap, WelchConfig};
 use avc_ident::window::Window;
@@ -65,8 +66,7 @@ fn bench(c: &mut Criterion) {
         &["ldv", "acc1", "acc2"],
         &config,
         Estimator::H1,
-        None,
-        None,
+        Band::ALL,
     )
     .expect("estimate");
     assert_eq!(est.averages, AVERAGES);
@@ -78,8 +78,7 @@ fn bench(c: &mut Criterion) {
                 &["ldv", "acc1", "acc2"],
                 &config,
                 Estimator::H1,
-                None,
-                None,
+                Band::ALL,
             )
             .expect("estimate")
         })

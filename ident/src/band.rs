@@ -110,7 +110,7 @@ impl Band {
 
     /// Whether `lo_hz <= f_hz <= hi_hz` (both edges belong to the band).
     pub fn contains(&self, f_hz: f64) -> bool {
-        self.lo_hz <= f_hz && f_hz <= self.hi_hz
+        (self.lo_hz..=self.hi_hz).contains(&f_hz)
     }
 
     /// `hi_hz - lo_hz` (0 for a single line, `+inf` for an open band).

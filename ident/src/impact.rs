@@ -27,6 +27,7 @@
 //! window or detrend ([`crate::spectral`] conventions): H1, H2, ordinary coherence and the H1
 //! standard deviation over the accepted hits.
 
+use crate::band::Band;
 use crate::record::{RecordError, TimeRecord};
 use crate::spectral::{
     estimate_frf, Detrend, Estimator, FrfEstimate, Overlap, SpectralError, WelchConfig,
@@ -158,15 +159,15 @@ fn at_maximum(x: &[f64]) -> usize {
     x.iter().filter(|v| v.abs() == max).count()
 }
 
-/// Estimate the impact FRF from `force` to `responses` of `rec`; see the module documentation.
+/// Estimate the impact FRF from `force` to `responses` of `rec` on the lines inside `band`; see
+/// the module documentation.
 pub fn impact_frf(
     rec: &TimeRecord,
     force: &str,
     responses: &[&str],
     config: &ImpactConfig,
     estimator: Estimator,
-    fmin: Option<f64>,
-    fmax: Option<f64>,
+    band: Band,
 ) -> Result<ImpactEstimate, ImpactError> {
     let n = config.record_samples;
     let bad = |name, problem: String| ImpactError::BadSetting { name, problem };
@@ -354,15 +355,7 @@ pub fn impact_frf(
         window: Window::Rectangular,
         detrend: Detrend::None,
     };
-    let estimate = estimate_frf(
-        &windowed,
-        &[force],
-        responses,
-        &welch,
-        estimator,
-        fmin,
-        fmax,
-    )?;
+    let estimate = estimate_frf(&windowed, &[force], responses, &welch, estimator, band)?;
     Ok(ImpactEstimate {
         estimate,
         hits,

@@ -33,6 +33,7 @@
 //! over the window; the normal equations (at most 12 x 12 for 3 inputs) are solved by Cholesky, a
 //! pivot below `1e-10` of the diagonal's scale (no excitation in the window) is a named error.
 
+use crate::band::Band;
 use crate::frf::{Frf, FrfError};
 use crate::record::{RecordError, TimeRecord};
 use faer::Mat;
@@ -61,15 +62,14 @@ pub enum LpmError {
         unknowns: usize,
         dof: i64,
     },
-    #[error("too few lines for the local polynomial: the band [{fmin}, {fmax}] Hz holds {lines} DFT line(s) of the record (df = {df_hz} Hz), the LPM window needs {needed}")]
+    #[error("too few lines for the local polynomial: the band {band} holds {lines} DFT line(s) of the record (df = {df_hz} Hz), the LPM window needs {needed}")]
     TooFewLines {
         lines: usize,
         needed: usize,
-        fmin: f64,
-        fmax: f64,
+        band: Band,
         df_hz: f64,
     },
-    #[error("the local polynomial problem is singular at {freq_hz} Hz (no excitation in its window? restrict the band with fmin/fmax to the excited lines)")]
+    #[error("the local polynomial problem is singular at {freq_hz} Hz (no excitation in its window? restrict the band with --fmin/--fmax to the excited lines)")]
     Singular { freq_hz: f64 },
     #[error(transparent)]
     Record(#[from] RecordError),
@@ -170,14 +170,13 @@ fn spectra(channels: &[&[f64]]) -> Vec<Vec<Complex64>> {
 }
 
 /// Estimate the FRF from `excitations` to `responses` of `rec` by the LPM, on the DFT lines of
-/// the whole record with `fmin <= f <= fmax` (DC left out; `None`: no bound).
+/// the whole record inside `band` (DC left out; [`Band::ALL`]: every line).
 pub fn estimate_frf_lpm(
     rec: &TimeRecord,
     excitations: &[&str],
     responses: &[&str],
     config: &LpmConfig,
-    fmin: Option<f64>,
-    fmax: Option<f64>,
+    band: Band,
 ) -> Result<LpmEstimate, LpmError> {
     let channels = rec.pair_channels(excitations, responses)?;
     let (m, p) = (excitations.len(), responses.len());
@@ -186,16 +185,15 @@ pub fn estimate_frf_lpm(
     let len = rec.len();
     let df_hz = rec.fs_hz() / len as f64;
     let last = len / 2;
-    let lo = fmin.map_or(1, |f| ((f / df_hz).ceil().max(1.0)) as usize);
-    let hi = fmax.map_or(last, |f| ((f / df_hz).floor().max(0.0) as usize).min(last));
+    let bins = band.bins(df_hz, last);
+    let (lo, lines) = (bins.start, bins.len());
+    let hi = bins.end - 1;
     let window = 2 * half + 1;
-    let lines = (hi + 1).saturating_sub(lo);
     if lines < window {
         return Err(LpmError::TooFewLines {
             lines,
             needed: window,
-            fmin: fmin.unwrap_or(0.0),
-            fmax: fmax.unwrap_or(last as f64 * df_hz),
+            band,
             df_hz,
         });
     }
@@ -546,8 +544,7 @@ mod tests {
             &["u1", "u2"],
             &["y"],
             &LpmConfig::default(),
-            None,
-            None,
+            Band::ALL,
         )
         .unwrap();
         let frf = &est.frf;
@@ -587,8 +584,7 @@ mod tests {
             &["u1", "u2"],
             &["y"],
             &LpmConfig::default(),
-            Some(0.01),
-            Some(0.49),
+            Band::new(0.01, 0.49).unwrap(),
         )
         .unwrap();
         let frf = &est.frf;
@@ -618,8 +614,7 @@ mod tests {
             &["u1", "u2"],
             &["y"],
             &c,
-            Some(0.1),
-            Some(0.1 + 5.0 / 256.0),
+            Band::new(0.1, 0.1 + 5.0 / 256.0).unwrap(),
         )
         .unwrap_err();
         assert!(
@@ -634,7 +629,7 @@ mod tests {
             "{e}"
         );
         assert!(e.to_string().contains("too few lines"));
-        let e = estimate_frf_lpm(&rec, &["u1"], &["u1"], &c, None, None).unwrap_err();
+        let e = estimate_frf_lpm(&rec, &["u1"], &["u1"], &c, Band::ALL).unwrap_err();
         assert_eq!(
             e,
             LpmError::Record(RecordError::DuplicatedChannel("u1".into()))
@@ -646,7 +641,7 @@ mod tests {
             vec![vec![0.0; 256], vec![1.0; 256]],
         )
         .unwrap();
-        let e = estimate_frf_lpm(&zero, &["u"], &["y"], &c, None, None).unwrap_err();
+        let e = estimate_frf_lpm(&zero, &["u"], &["y"], &c, Band::ALL).unwrap_err();
         assert!(matches!(e, LpmError::Singular { .. }), "{e}");
     }
 }

@@ -28,6 +28,7 @@
 //! their count is reported. A kept line with an input direction excited below `1e-10` of the mean
 //! power is singular (a named error: the blocks' excitations are not independent there).
 
+use crate::band::Band;
 use crate::frf::{Frf, FrfError};
 use crate::linalg::solve_complex_in_place;
 use crate::record::{RecordError, TimeRecord};
@@ -55,8 +56,8 @@ pub enum PeriodicError {
     },
     #[error("each block holds {periods} period(s); after {transient} transient period(s) at least 2 must remain for the noise estimate")]
     TooFewPeriods { periods: usize, transient: usize },
-    #[error("no excited line in [{fmin}, {fmax}] Hz (df = {df_hz} Hz)")]
-    NoExcitedLines { fmin: f64, fmax: f64, df_hz: f64 },
+    #[error("no excited line in {band} (df = {df_hz} Hz)")]
+    NoExcitedLines { band: Band, df_hz: f64 },
     #[error("the blocks' excitations are not independent at {freq_hz} Hz (an input not excited there, or blocks repeating the same excitation)")]
     Singular { freq_hz: f64 },
     #[error(transparent)]
@@ -96,14 +97,14 @@ pub struct PeriodicEstimate {
 }
 
 /// Estimate the FRF from `excitations` to `responses` of `rec` on the excited lines with
-/// `fmin <= f <= fmax` (DC left out; `None`: no bound). Module documentation: layout and formulas.
+/// their frequency inside `band` (DC left out; [`Band::ALL`]: every line). Module documentation:
+/// layout and formulas.
 pub fn estimate_frf_periodic(
     rec: &TimeRecord,
     excitations: &[&str],
     responses: &[&str],
     config: &PeriodicConfig,
-    fmin: Option<f64>,
-    fmax: Option<f64>,
+    band: Band,
 ) -> Result<PeriodicEstimate, PeriodicError> {
     let channels = rec.pair_channels(excitations, responses)?;
     let (m, q) = (excitations.len(), responses.len());
@@ -135,15 +136,9 @@ pub fn estimate_frf_periodic(
     let np = per_block - config.transient_periods;
     let df_hz = rec.fs_hz() / n as f64;
     let last = n / 2;
-    let lo = fmin.map_or(1, |f| ((f / df_hz).ceil().max(1.0)) as usize);
-    let hi = fmax.map_or(last, |f| ((f / df_hz).floor().max(0.0) as usize).min(last));
-    let band = lo..hi + 1;
-    let no_lines = || PeriodicError::NoExcitedLines {
-        fmin: fmin.unwrap_or(0.0),
-        fmax: fmax.unwrap_or(last as f64 * df_hz),
-        df_hz,
-    };
-    if band.is_empty() {
+    let bins = band.bins(df_hz, last);
+    let no_lines = || PeriodicError::NoExcitedLines { band, df_hz };
+    if bins.is_empty() {
         return Err(no_lines());
     }
     let spectra = PeriodSpectra::new(&channels, n, nb, per_block, config.transient_periods);
@@ -156,7 +151,7 @@ pub fn estimate_frf_periodic(
         })
         .collect();
     let floor = EXCITED_FLOOR * power[1..].iter().copied().fold(0.0, f64::max);
-    let kept: Vec<usize> = band
+    let kept: Vec<usize> = bins
         .clone()
         .filter(|&k| power[k] > 0.0 && power[k] >= floor)
         .collect();
@@ -227,7 +222,7 @@ pub fn estimate_frf_periodic(
         frf,
         periods: np,
         blocks: nb,
-        unexcited_lines: band.len() - kept.len(),
+        unexcited_lines: bins.len() - kept.len(),
         relative_noise: noise,
         df_hz,
     })

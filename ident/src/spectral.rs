@@ -32,6 +32,7 @@
 //!   with `rho_l = sum_t w_t w_{t + l S} / sum_t w_t^2` (Welch 1967, eq. (11); Hann at 50 %
 //!   overlap: `rho_1 = 1/6`, so `n_d` is about `K / 1.06`) ([`Welch::independent_averages`]).
 
+use crate::band::Band;
 use crate::frf::{Frf, FrfError};
 use crate::record::{RecordError, TimeRecord};
 use crate::window::Window;
@@ -67,7 +68,7 @@ pub enum SpectralError {
     NoPairs,
     #[error("H2 needs one excitation or as many responses as excitations (m = {m}, p = {p})")]
     H2NotSquare { m: usize, p: usize },
-    #[error("the spectral matrix to invert is singular at {freq_hz} Hz (no excitation there? restrict the band with fmin/fmax)")]
+    #[error("the spectral matrix to invert is singular at {freq_hz} Hz (no excitation there? restrict the band with --fmin/--fmax)")]
     Singular { freq_hz: f64 },
     #[error(transparent)]
     Record(#[from] RecordError),
@@ -379,20 +380,12 @@ impl CrossSpectra {
         self.get(a, a, k).re
     }
 
-    /// Only the lines with `fmin <= f <= fmax` (None: no bound).
-    pub fn band(
-        &self,
-        fmin: Option<f64>,
-        fmax: Option<f64>,
-    ) -> Result<CrossSpectra, SpectralError> {
-        let lo = fmin.map_or(0, |f| self.freqs_hz.partition_point(|&x| x < f));
-        let hi = fmax.map_or(self.freqs_hz.len(), |f| {
-            self.freqs_hz.partition_point(|&x| x <= f)
-        });
+    /// Only the lines inside `band`.
+    pub fn band(&self, band: Band) -> Result<CrossSpectra, SpectralError> {
+        let std::ops::Range { start: lo, end: hi } = band.lines(&self.freqs_hz);
         if lo >= hi {
             return Err(FrfError::EmptyBand {
-                fmin: fmin.unwrap_or(0.0),
-                fmax: fmax.unwrap_or(f64::INFINITY),
+                band,
                 first: self.freqs_hz[0],
                 last: self.freqs_hz[self.freqs_hz.len() - 1],
             }
@@ -604,19 +597,18 @@ pub struct FrfEstimate {
 }
 
 /// Estimate the FRF from `excitations` to `responses` of `rec` (names unique across both lists)
-/// on the lines `fmin <= f <= fmax`.
+/// on the lines inside `band` ([`Band::ALL`]: every line).
 pub fn estimate_frf(
     rec: &TimeRecord,
     excitations: &[&str],
     responses: &[&str],
     config: &WelchConfig,
     estimator: Estimator,
-    fmin: Option<f64>,
-    fmax: Option<f64>,
+    band: Band,
 ) -> Result<FrfEstimate, SpectralError> {
     let channels = rec.pair_channels(excitations, responses)?;
     let mut welch = Welch::new(rec.fs_hz(), config)?;
-    let cs = welch.cross_spectra(&channels)?.band(fmin, fmax)?;
+    let cs = welch.cross_spectra(&channels)?.band(band)?;
     let m = excitations.len();
     let x: Vec<usize> = (0..m).collect();
     let y: Vec<usize> = (m..channels.len()).collect();

@@ -3,6 +3,7 @@
 use crate::arrays::{lines_to_py, mat_to_py, matrix, names, vec_to_py, vector};
 use crate::error::{avc_msg, OrAvc};
 use crate::spectra::frf_from_arrays;
+use avc_ident::band::Band;
 use avc_ident::identify::{coherence_weights, identify as identify_frf, std_weights, Target};
 use avc_ident::lti::{Domain, StateSpace};
 use avc_ident::model_io::{model_to_json, read_model, write_model};
@@ -253,8 +254,9 @@ fn identify(
     inputs: Option<Vec<String>>,
     outputs: Option<Vec<String>>,
 ) -> PyResult<PyModel> {
+    let band = Band::from_limits(fmin, fmax).or_avc("fmin/fmax")?;
     let frf = frf_from_arrays(f, h, coherence, std, outputs, inputs)?
-        .band(fmin.unwrap_or(0.0), fmax.unwrap_or(f64::INFINITY))
+        .band(band)
         .or_avc("")?;
     let target = match (domain, ts) {
         ("continuous", None) => Target::Continuous { alpha },

@@ -3,6 +3,7 @@
 
 use crate::arrays::{columns, lines_to_py, names, per_line, vec_to_py, vector};
 use crate::error::{avc_msg, OrAvc};
+use avc_ident::band::Band;
 use avc_ident::frf::Frf;
 use avc_ident::import::{self, Format, RecordOptions};
 use avc_ident::lpm::{estimate_frf_lpm, LpmConfig, DEFAULT_DEGREE};
@@ -158,6 +159,7 @@ fn frf(
     lpm_degree: usize,
     lpm_half_width: Option<usize>,
 ) -> PyResult<PyFrf> {
+    let band = Band::from_limits(fmin, fmax).or_avc("fmin/fmax")?;
     let u = columns(u, "u")?;
     let y = columns(y, "y")?;
     let inputs = names(inputs, "u", u.len());
@@ -171,7 +173,7 @@ fn frf(
             half_width: lpm_half_width,
         };
         let est = py
-            .allow_threads(|| estimate_frf_lpm(&rec, &exc, &resp, &config, fmin, fmax))
+            .allow_threads(|| estimate_frf_lpm(&rec, &exc, &resp, &config, band))
             .or_avc("")?;
         return Ok(PyFrf {
             frf: est.frf,
@@ -187,7 +189,7 @@ fn frf(
         detrend: parse::<Detrend>(detrend, "detrend")?,
     };
     let est = py
-        .allow_threads(|| estimate_frf(&rec, &exc, &resp, &config, estimator, fmin, fmax))
+        .allow_threads(|| estimate_frf(&rec, &exc, &resp, &config, estimator, band))
         .or_avc("")?;
     let frf = est.frf.with_std(est.std).or_avc("")?;
     Ok(PyFrf {

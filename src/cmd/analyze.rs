@@ -76,10 +76,10 @@ fn print_table(r: &Results) {
         r.nperseg,
         r.averages,
         r.df_hz,
-        r.band_hz.0,
-        r.band_hz.1,
-        r.judged_band_hz.0,
-        r.judged_band_hz.1,
+        r.band_hz.lo_hz(),
+        r.band_hz.hi_hz(),
+        r.judged_band_hz.lo_hz(),
+        r.judged_band_hz.hi_hz(),
         if r.excitation_hz.is_some() {
             " (the excitation band)"
         } else {

@@ -1,8 +1,9 @@
 //! `avc frf`: time records -> FRF (Welch H1/H2 with coherence, the Local Polynomial Method, or
 //! periodic excitation).
 
-use super::input::{record_channels, CsvArg, FormatArg, MatArgs};
+use super::input::{record_channels, BandArgs, CsvArg, FormatArg, MatArgs};
 use super::CmdResult;
+use avc_ident::band::Band;
 use avc_ident::frf::write_frf;
 use avc_ident::import::read_record;
 use avc_ident::lpm::{estimate_frf_lpm, LpmConfig, DEFAULT_DEGREE};
@@ -86,12 +87,8 @@ pub struct Args {
     /// multiple coherence and the independent averages). Always written by lpm and periodic.
     #[arg(long)]
     std: bool,
-    /// Lowest frequency kept, Hz.
-    #[arg(long)]
-    fmin: Option<f64>,
-    /// Highest frequency kept, Hz.
-    #[arg(long)]
-    fmax: Option<f64>,
+    #[command(flatten)]
+    band: BandArgs,
     /// Output FRF CSV (re/im with coherence).
     #[arg(short, long)]
     out: PathBuf,
@@ -124,32 +121,26 @@ impl std::str::FromStr for EstimatorArg {
 }
 
 pub fn run(mut a: Args) -> CmdResult {
+    let band = a.band.band()?;
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.input])?;
     let rec = read_record(&a.input, a.format.format, &a.csv.record_options(&a.mat))?;
     a.response = record_channels(&rec, &a.response);
     a.excitation = record_channels(&rec, &a.excitation);
     match a.estimator {
-        EstimatorArg::Welch(estimator) => welch(&a, &rec, estimator),
-        EstimatorArg::Lpm => lpm(&a, &rec),
-        EstimatorArg::Periodic => periodic(&a, &rec),
+        EstimatorArg::Welch(estimator) => welch(&a, &rec, estimator, band),
+        EstimatorArg::Lpm => lpm(&a, &rec, band),
+        EstimatorArg::Periodic => periodic(&a, &rec, band),
     }
 }
 
-fn periodic(a: &Args, rec: &TimeRecord) -> CmdResult {
+fn periodic(a: &Args, rec: &TimeRecord, band: Band) -> CmdResult {
     let config = PeriodicConfig {
         period: a.period.ok_or("--estimator periodic needs --period")?,
         blocks: a.blocks.unwrap_or(a.excitation.len()),
         transient_periods: a.transient_periods,
     };
-    let est = estimate_frf_periodic(
-        rec,
-        &strs(&a.excitation),
-        &strs(&a.response),
-        &config,
-        a.fmin,
-        a.fmax,
-    )
-    .map_err(|e| format!("{}: {e}", a.input.display()))?;
+    let est = estimate_frf_periodic(rec, &strs(&a.excitation), &strs(&a.response), &config, band)
+        .map_err(|e| format!("{}: {e}", a.input.display()))?;
     let f = est.frf.freqs_hz();
     let settings = format!(
         "avc frf: periodic from {}, fs_hz={}, samples={}, period={}, blocks={}, transient_periods={}, periods_used={}",
@@ -199,20 +190,13 @@ fn print_noise(outputs: &[String], relative_noise: &[Vec<f64>]) {
     }
 }
 
-fn lpm(a: &Args, rec: &TimeRecord) -> CmdResult {
+fn lpm(a: &Args, rec: &TimeRecord, band: Band) -> CmdResult {
     let config = LpmConfig {
         degree: a.lpm_degree,
         half_width: a.lpm_half_width,
     };
-    let est = estimate_frf_lpm(
-        rec,
-        &strs(&a.excitation),
-        &strs(&a.response),
-        &config,
-        a.fmin,
-        a.fmax,
-    )
-    .map_err(|e| format!("{}: {e}", a.input.display()))?;
+    let est = estimate_frf_lpm(rec, &strs(&a.excitation), &strs(&a.response), &config, band)
+        .map_err(|e| format!("{}: {e}", a.input.display()))?;
     let f = est.frf.freqs_hz();
     let settings = format!(
         "avc frf: LPM from {}, fs_hz={}, samples={}, degree={}, half_width={}, dof={}",
@@ -248,7 +232,7 @@ fn lpm(a: &Args, rec: &TimeRecord) -> CmdResult {
     Ok(())
 }
 
-fn welch(a: &Args, rec: &TimeRecord, estimator: Estimator) -> CmdResult {
+fn welch(a: &Args, rec: &TimeRecord, estimator: Estimator, band: Band) -> CmdResult {
     let overlap = match a.noverlap {
         Some(n) => Overlap::Samples(n),
         None => Overlap::Fraction(a.overlap.unwrap_or(0.5)),
@@ -265,8 +249,7 @@ fn welch(a: &Args, rec: &TimeRecord, estimator: Estimator) -> CmdResult {
         &strs(&a.response),
         &config,
         estimator,
-        a.fmin,
-        a.fmax,
+        band,
     )
     .map_err(|e| format!("{}: {e}", a.input.display()))?;
     let frf = if a.std {

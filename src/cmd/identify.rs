@@ -1,8 +1,9 @@
 //! `avc identify`: a state-space model from an FRF by frequency-domain subspace identification.
 
-use super::input::{CsvArg, FormatArg};
+use super::input::{BandArgs, CsvArg, FormatArg};
 use super::CmdResult;
 use avc_analysis::report::{write_fit_figures, FitInputs};
+use avc_ident::band::Band;
 use avc_ident::frf::Frf;
 use avc_ident::identify::{coherence_weights, identify, std_weights, Target};
 use avc_ident::import::read_frf;
@@ -37,12 +38,8 @@ pub struct Args {
     /// Model order, or `auto` (largest singular-value gap below rel. 0.1 of sigma_1).
     #[arg(long, value_parser = parse_order)]
     order: Order,
-    /// Lowest frequency used, Hz.
-    #[arg(long, default_value_t = 0.0)]
-    fmin: f64,
-    /// Highest frequency used, Hz (default: the whole FRF).
-    #[arg(long)]
-    fmax: Option<f64>,
+    #[command(flatten)]
+    band: BandArgs,
     /// continuous (bilinear map) or discrete (needs --ts).
     #[arg(long, value_enum, default_value = "continuous")]
     domain: DomainArg,
@@ -126,14 +123,13 @@ fn parse_order(s: &str) -> Result<Order, String> {
         .map_err(|_| format!("expected a positive integer or `auto`, found `{s}`"))
 }
 
-fn selected(a: &Args, frf: Frf) -> Result<Frf, Box<dyn std::error::Error>> {
+fn selected(a: &Args, band: Band, frf: Frf) -> Result<Frf, Box<dyn std::error::Error>> {
     let inputs: Vec<String> = a.inputs.clone().unwrap_or_else(|| frf.inputs().to_vec());
     let outputs: Vec<String> = a.outputs.clone().unwrap_or_else(|| frf.outputs().to_vec());
     let iu: Vec<&str> = inputs.iter().map(String::as_str).collect();
     let iy: Vec<&str> = outputs.iter().map(String::as_str).collect();
     let frf = frf.select(&iu, &iy)?;
-    let fmax = a.fmax.unwrap_or(f64::INFINITY);
-    Ok(frf.band(a.fmin, fmax)?)
+    Ok(frf.band(band)?)
 }
 
 /// The model wanted, from the arguments (`--domain`, `--ts`, `--alpha`).
@@ -262,8 +258,13 @@ fn print_summary(id: &Identified, model: &StateSpace, fit: &FitReport, frf: &Frf
 }
 
 pub fn run(a: Args) -> CmdResult {
+    let band = a.band.band()?;
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.frf])?;
-    let frf = selected(&a, read_frf(&a.frf, a.format.format, a.csv.delimiter)?)?;
+    let frf = selected(
+        &a,
+        band,
+        read_frf(&a.frf, a.format.format, a.csv.delimiter)?,
+    )?;
     for w in frf.coherence_warnings() {
         println!("warning: {}: {w}", a.frf.display());
     }

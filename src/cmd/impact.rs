@@ -1,7 +1,7 @@
 //! `avc impact`: a hammer test -> FRF (one record per hit, force and exponential windows, clipped
 //! and double hits rejected).
 
-use super::input::{record_channels, CsvArg, FormatArg, MatArgs};
+use super::input::{record_channels, BandArgs, CsvArg, FormatArg, MatArgs};
 use super::CmdResult;
 use avc_ident::frf::write_frf;
 use avc_ident::impact::{impact_frf, ImpactConfig};
@@ -56,18 +56,15 @@ pub struct Args {
     /// h1 or h2.
     #[arg(long, default_value = "h1")]
     estimator: Estimator,
-    /// Lowest frequency kept, Hz.
-    #[arg(long)]
-    fmin: Option<f64>,
-    /// Highest frequency kept, Hz.
-    #[arg(long)]
-    fmax: Option<f64>,
+    #[command(flatten)]
+    band: BandArgs,
     /// Output FRF CSV (re/im, coherence, std).
     #[arg(short, long)]
     out: PathBuf,
 }
 
 pub fn run(mut a: Args) -> CmdResult {
+    let band = a.band.band()?;
     avc_ident::fsio::ensure_not_input(&a.out, &[&a.input])?;
     let rec = read_record(&a.input, a.format.format, &a.csv.record_options(&a.mat))?;
     a.response = record_channels(&rec, &a.response);
@@ -81,16 +78,8 @@ pub fn run(mut a: Args) -> CmdResult {
         ..ImpactConfig::new(a.record_samples)
     };
     let responses: Vec<&str> = a.response.iter().map(String::as_str).collect();
-    let est = impact_frf(
-        &rec,
-        &a.excitation,
-        &responses,
-        &config,
-        a.estimator,
-        a.fmin,
-        a.fmax,
-    )
-    .map_err(|e| format!("{}: {e}", a.input.display()))?;
+    let est = impact_frf(&rec, &a.excitation, &responses, &config, a.estimator, band)
+        .map_err(|e| format!("{}: {e}", a.input.display()))?;
     let used = est.hits.iter().filter(|h| h.rejected.is_none()).count();
     println!(
         "{} hit(s) found (trigger {:.4e}), {used} used:",

@@ -1,7 +1,8 @@
 //! The input-file arguments shared by the commands that read measurements (`avc frf`,
-//! `identify`, `analyze`, `convert`): the format, the CSV delimiter, and how to read a MAT
-//! numeric matrix.
+//! `identify`, `analyze`, `convert`): the format, the CSV delimiter, how to read a MAT
+//! numeric matrix, and the band of lines kept (`--fmin`/`--fmax`).
 
+use avc_ident::band::Band;
 use avc_ident::import::{channel_name, Delimiter, Format, RecordOptions};
 use avc_ident::record::TimeRecord;
 
@@ -29,6 +30,25 @@ impl CsvArg {
             delimiter: self.delimiter,
             ..mat.options()
         }
+    }
+}
+
+/// `--fmin`/`--fmax`: the band of lines a command uses (`avc frf`, `impact`, `identify`,
+/// `predict`), checked once as a [`Band`] before any file is read.
+#[derive(clap::Args, Clone, Copy, Debug)]
+pub struct BandArgs {
+    /// Lowest frequency of the band, Hz (default 0).
+    #[arg(long)]
+    pub fmin: Option<f64>,
+    /// Highest frequency of the band, Hz (default: up to the last line).
+    #[arg(long)]
+    pub fmax: Option<f64>,
+}
+
+impl BandArgs {
+    /// The band (an omitted `--fmax`: open above), or the one-line reason it is refused.
+    pub fn band(&self) -> Result<Band, String> {
+        Band::from_limits(self.fmin, self.fmax).map_err(|e| format!("--fmin/--fmax: {e}"))
     }
 }
 

@@ -1,7 +1,7 @@
 //! `avc predict`: a design and measured FRFs -> the predicted closed loop (prediction.json and
 //! a figure), optionally the exact loop on the virtual rig's truth model.
 
-use super::input::{CsvArg, FormatArg};
+use super::input::{BandArgs, CsvArg, FormatArg};
 use super::CmdResult;
 use avc_analysis::experiments::{BaselineSettings, ExperimentContext};
 use avc_analysis::predict::figure::prediction_figure;
@@ -12,6 +12,7 @@ use avc_analysis::predict::{
 use avc_analysis::rig::config::RigConfig;
 use avc_control::design_file::read_design;
 use avc_control::linear::LinearController;
+use avc_ident::band::Band;
 use avc_ident::fsio::{ensure_not_input, write_atomic};
 use avc_ident::import::read_frf;
 use serde::Serialize;
@@ -57,12 +58,9 @@ pub struct Args {
     /// Modes to judge, Hz, comma-separated (default: the design plant's modes within the lines).
     #[arg(long, value_delimiter = ',')]
     modes: Option<Vec<f64>>,
-    /// Lowest frequency of the judged band (amplification bands, RMS ratio), Hz.
-    #[arg(long, default_value_t = 0.0)]
-    fmin: f64,
-    /// Highest frequency of the judged band, Hz (default: the last line).
-    #[arg(long)]
-    fmax: Option<f64>,
+    /// The judged band (amplification bands, RMS ratio).
+    #[command(flatten)]
+    band: BandArgs,
     /// `|T| / |G_d|` above this (dB) is reported as an amplification band.
     #[arg(long, default_value_t = PredictSettings::default().amplification_db)]
     amplification_db: f64,
@@ -100,6 +98,7 @@ fn with_path<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> String + '_ {
 }
 
 pub fn run(a: Args) -> CmdResult {
+    let band = a.band.band()?;
     let design = read_design(&a.design)?;
     let plant = read_frf(&a.frf, a.format.format, a.csv.delimiter).map_err(with_path(&a.frf))?;
     let dist = match &a.disturbance_frf {
@@ -136,16 +135,18 @@ pub fn run(a: Args) -> CmdResult {
             format!("{}: {e}", file.display())
         })?;
     let lines = measured.freqs_hz();
-    let (first, last) = (lines[0], lines[lines.len() - 1]);
     let modes_hz = match &a.modes {
         Some(m) => m.clone(),
-        None => model_modes_hz(&design.plant.sys, first, last)?,
+        None => {
+            let span = Band::new(lines[0], lines[lines.len() - 1])?;
+            model_modes_hz(&design.plant.sys, span)?
+        }
     };
     let settings = PredictSettings {
         modes_hz,
         mode_window: a.mode_window,
         amplification_db: a.amplification_db,
-        band_hz: (a.fmin, a.fmax.unwrap_or(f64::INFINITY)),
+        band_hz: band,
     };
     let k = LinearController::repetitive_mpc(&design)?;
     let prediction = predict(&measured, &k, Outside::Model(&design.plant.sys), &settings)
@@ -234,8 +235,8 @@ fn print_summary(p: &Prediction, truth: Option<&TruthLoop>) {
             pair.worst.freq_hz,
             pair.amplification_bands.len(),
             pair.band_rms_ratio,
-            pair.band_hz.0,
-            pair.band_hz.1
+            pair.band_hz.lo_hz(),
+            pair.band_hz.hi_hz()
         );
     }
     if let Some(t) = truth {

@@ -107,7 +107,7 @@ pub fn run(a: Args) -> CmdResult {
     let fmax = a.fmax.unwrap_or_else(|| {
         set.manifest
             .excitation_hz
-            .map_or(nyquist, |[_, f1]| f1.min(nyquist))
+            .map_or(nyquist, |band| band.hi_hz().min(nyquist))
     });
     let window = a.window.or_else(|| default_window(&set));
     let files = write_report(&set, &settings, window, fmax, &a.out)

@@ -4,7 +4,7 @@
 use super::CmdResult;
 use avc_analysis::rig::config::RigConfig;
 use avc_analysis::rig::dataset::dataset_files;
-use avc_analysis::rig::excitation::{Band, Grid};
+use avc_analysis::rig::excitation::Grid;
 use avc_analysis::rig::measure::{describe, Estimate, ExcitationPath, Experiment, Rate, Signal};
 use avc_analysis::rig::truth::TruthModel;
 use avc_ident::frf::write_frf;
@@ -185,7 +185,7 @@ fn measure(a: MeasureArgs) -> CmdResult {
     };
     let experiment = Experiment {
         path: a.path,
-        band: Band::parse(&a.band)?,
+        band: a.band.parse().map_err(|e| format!("--band: {e}"))?,
         signal,
         rate: match a.control_period {
             Some(ts) => Rate::Control { ts },

@@ -9,6 +9,7 @@ use avc_analysis::tune::{
     tune, DesignBands, Evaluation, Knobs, Reach, TuneResult, TuneSettings, REACH_DB,
 };
 use avc_control::design::DesignConfig;
+use avc_ident::band::Band;
 use avc_ident::fsio::{ensure_not_input, write_atomic};
 use avc_ident::import::read_frf;
 use avc_ident::model_io::model_to_json;
@@ -104,14 +105,6 @@ struct Report<'a> {
     reach: &'a [Reach],
 }
 
-fn parse_band(s: &str) -> Result<(f64, f64), String> {
-    let bad = || format!("--judged `{s}`: expected lo:hi in Hz, e.g. 5:800");
-    let (a, b) = s.split_once(':').ok_or_else(bad)?;
-    let lo: f64 = a.trim().parse().map_err(|_| bad())?;
-    let hi: f64 = b.trim().parse().map_err(|_| bad())?;
-    Ok((lo, hi))
-}
-
 fn sibling(out: &Path, suffix: &str) -> PathBuf {
     let stem = out
         .file_stem()
@@ -123,7 +116,10 @@ fn sibling(out: &Path, suffix: &str) -> PathBuf {
 pub fn run(a: Args) -> CmdResult {
     let settings = TuneSettings {
         target_modes: a.target_modes,
-        judged_hz: parse_band(&a.judged)?,
+        judged_hz: a
+            .judged
+            .parse::<Band>()
+            .map_err(|e| format!("--judged: {e}"))?,
         amplification_db: a.max_amplification_db,
         margin: a.margin,
         sampling: a.sampling,

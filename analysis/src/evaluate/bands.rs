@@ -3,30 +3,26 @@
 
 use super::error::EvalError;
 use super::modes::channel;
+use avc_ident::band::Band;
 use avc_ident::frf::Frf;
 
 /// The band over which [`evaluate_runs`] compares closed and open loop: the excitation band
-/// clipped to the FRF band `frf_band_hz`, or the FRF band when the excitation is unknown; an
-/// error when the two do not overlap.
-pub fn judged_band(
-    frf_band_hz: (f64, f64),
-    excitation_hz: Option<[f64; 2]>,
-) -> Result<(f64, f64), EvalError> {
-    let (lo, hi) = match excitation_hz {
-        Some([f0, f1]) => (f0.max(frf_band_hz.0), f1.min(frf_band_hz.1)),
-        None => frf_band_hz,
+/// clipped to the FRF band `frf_band`, or the FRF band when the excitation is unknown; an error
+/// when the two share no band of positive width.
+pub fn judged_band(frf_band: Band, excitation: Option<Band>) -> Result<Band, EvalError> {
+    let judged = match excitation {
+        Some(e) => e.intersection(frf_band),
+        None => Some(frf_band),
     };
-    if lo < hi {
-        Ok((lo, hi))
-    } else {
-        Err(EvalError::Empty(format!(
-            "the excitation band {excitation_hz:?} Hz lies outside the FRF band {:?} Hz",
-            frf_band_hz
-        )))
-    }
+    judged.filter(|b| b.width() > 0.0).ok_or_else(|| {
+        EvalError::Empty(format!(
+            "the excitation band {} lies outside the FRF band {frf_band}",
+            excitation.map_or_else(|| "-".to_string(), |e| e.to_string())
+        ))
+    })
 }
 
-/// Broadband ratio `sqrt(sum |H_closed|^2 / sum |H_open|^2)` over the lines in `[fmin, fmax]`
+/// Broadband ratio `sqrt(sum |H_closed|^2 / sum |H_open|^2)` over the lines in `band`
 /// (the RMS response ratio to a flat-spectrum disturbance in that band). Both FRFs must share
 /// their frequency grid in the band.
 pub fn band_rms_ratio(
@@ -34,8 +30,7 @@ pub fn band_rms_ratio(
     closed: &Frf,
     output: &str,
     input: &str,
-    fmin: f64,
-    fmax: f64,
+    band: Band,
 ) -> Result<f64, EvalError> {
     let io = channel(open, "open loop", output, input)?;
     let ic = channel(closed, "closed loop", output, input)?;
@@ -43,29 +38,28 @@ pub fn band_rms_ratio(
         frf.freqs_hz()
             .iter()
             .zip(frf.h())
-            .filter(|(f, _)| **f >= fmin && **f <= fmax)
+            .filter(|(f, _)| band.contains(**f))
             .map(|(_, h)| h[ij].norm_sqr())
             .sum::<f64>()
     };
     let (eo, ec) = (energy(open, io), energy(closed, ic));
     if eo <= 0.0 {
-        return Err(EvalError::Empty(format!(
-            "no open-loop response in {fmin}..{fmax} Hz"
-        )));
+        return Err(EvalError::Empty(format!("no open-loop response in {band}")));
     }
     Ok((ec / eo).sqrt())
 }
 
-/// The frequency bands within `band_hz` in which the closed loop amplifies the open loop by more
-/// than `threshold_db` (e.g. the spillover of a PID above 400 Hz): `(f_start, f_end, worst_db)`.
+/// The frequency bands within `band` in which the closed loop amplifies the open loop by more
+/// than `threshold_db` (e.g. the spillover of a PID above 400 Hz): each from its first to its
+/// last amplifying line, with the worst amplification in dB.
 pub fn amplification_bands(
     open: &Frf,
     closed: &Frf,
     output: &str,
     input: &str,
     threshold_db: f64,
-    band_hz: (f64, f64),
-) -> Result<Vec<(f64, f64, f64)>, EvalError> {
+    band: Band,
+) -> Result<Vec<(Band, f64)>, EvalError> {
     let io = channel(open, "open loop", output, input)?;
     let ic = channel(closed, "closed loop", output, input)?;
     let mut bands: Vec<(f64, f64, f64)> = Vec::new();
@@ -75,7 +69,7 @@ pub fn amplification_bands(
         .iter()
         .zip(open.h())
         .zip(closed.h())
-        .filter(|((f, _), _)| **f >= band_hz.0 && **f <= band_hz.1)
+        .filter(|((f, _), _)| band.contains(**f))
     {
         let (mo, mc) = (ho[io].norm(), hc[ic].norm());
         let db = if mo > 0.0 && mc > 0.0 {
@@ -94,5 +88,9 @@ pub fn amplification_bands(
         };
     }
     bands.extend(current);
-    Ok(bands)
+    // the lines lie inside `band`, increasing: every run is a valid band
+    Ok(bands
+        .into_iter()
+        .filter_map(|(s, e, w)| Band::new(s, e).ok().map(|b| (b, w)))
+        .collect())
 }

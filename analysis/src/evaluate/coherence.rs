@@ -2,6 +2,7 @@
 //! resonances and anti-resonances per band (the acceptance measure of the measurement).
 
 use super::error::EvalError;
+use avc_ident::band::Band;
 use avc_ident::spectral::FrfEstimate;
 
 /// Summary of the ordinary coherence disturbance -> output over the FRF band.
@@ -33,12 +34,12 @@ pub(super) fn coherence_summary(est: &FrfEstimate) -> Result<CoherenceSummary, E
 /// The bands of [`coherence_away`], Hz: the paper's random-test band above the shaker's
 /// lowest useful line, then its parts (the plant's nominal band split at the first modes, the
 /// modes the plant model leaves out).
-pub const AWAY_BANDS_HZ: [(f64, f64); 5] = [
-    (1.0, 800.0),
-    (1.0, 100.0),
-    (100.0, 250.0),
-    (250.0, 500.0),
-    (500.0, 800.0),
+pub const AWAY_BANDS_HZ: [Band; 5] = [
+    Band::constant(1.0, 800.0),
+    Band::constant(1.0, 100.0),
+    Band::constant(100.0, 250.0),
+    Band::constant(250.0, 500.0),
+    Band::constant(500.0, 800.0),
 ];
 /// A line departing from the local level of `|H|` by more than this (dB) is near a resonance
 /// (above) or an anti-resonance (below).
@@ -120,9 +121,9 @@ pub fn coherence_away(est: &FrfEstimate) -> Vec<AwayCoherence> {
     let coh = &est.multiple_coherence[0];
     AWAY_BANDS_HZ
         .iter()
-        .filter_map(|&(start_hz, end_hz)| {
+        .filter_map(|&b| {
             let band: Vec<usize> = (0..f.len())
-                .filter(|&k| f[k] >= start_hz && f[k] <= end_hz && coh[k].is_finite())
+                .filter(|&k| b.contains(f[k]) && coh[k].is_finite())
                 .collect();
             let mut c: Vec<(f64, f64)> = band
                 .iter()
@@ -134,8 +135,8 @@ pub fn coherence_away(est: &FrfEstimate) -> Vec<AwayCoherence> {
             }
             c.sort_by(|a, b| a.0.total_cmp(&b.0));
             Some(AwayCoherence {
-                start_hz,
-                end_hz,
+                start_hz: b.lo_hz(),
+                end_hz: b.hi_hz(),
                 lines: band.len(),
                 away_lines: c.len(),
                 fraction_above_0_9: c.iter().filter(|v| v.0 > COHERENCE_REQUIRED).count() as f64

@@ -2,6 +2,7 @@
 //! mode's basin, and whether the disturbance excited the mode at all.
 
 use super::error::EvalError;
+use avc_ident::band::Band;
 use avc_ident::frf::Frf;
 use serde::Deserialize;
 
@@ -216,9 +217,9 @@ impl ModeResult {
 
 /// Whether a mode at `freq_hz` was excited: inside `excitation_hz` (inclusive) when the band is
 /// known, else when `open_coherence >= MIN_MODE_COHERENCE`.
-pub fn mode_excited(freq_hz: f64, excitation_hz: Option<[f64; 2]>, open_coherence: f64) -> bool {
+pub fn mode_excited(freq_hz: f64, excitation_hz: Option<Band>, open_coherence: f64) -> bool {
     match excitation_hz {
-        Some([f0, f1]) => (f0..=f1).contains(&freq_hz),
+        Some(band) => band.contains(freq_hz),
         None => open_coherence >= MIN_MODE_COHERENCE,
     }
 }
@@ -253,7 +254,7 @@ pub fn judge_modes(
     input: &str,
     modes_hz: &[f64],
     rel_window: f64,
-    excitation_hz: Option<[f64; 2]>,
+    excitation_hz: Option<Band>,
 ) -> Result<Vec<ModeResult>, EvalError> {
     let io = channel(open, "open loop", output, input)?;
     let basins = mode_basins(modes_hz, rel_window);
@@ -267,9 +268,9 @@ pub fn judge_modes(
             // the basin within the excitation, away from its edges (beyond them the FRF is
             // noise; at them a chirp's spectrum ripples and a noise filter rolls off)
             let basin = match excitation_hz {
-                Some([f0, f1]) => (
-                    basin.0.max(f0 * (1.0 + BAND_EDGE_GUARD)),
-                    basin.1.min(f1 / (1.0 + BAND_EDGE_GUARD)),
+                Some(band) => (
+                    basin.0.max(band.lo_hz() * (1.0 + BAND_EDGE_GUARD)),
+                    basin.1.min(band.hi_hz() / (1.0 + BAND_EDGE_GUARD)),
                 ),
                 None => basin,
             };

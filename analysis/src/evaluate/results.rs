@@ -4,6 +4,7 @@ use super::coherence::{AwayCoherence, CoherenceSummary};
 use super::gaps::FaultInterval;
 use super::metrics::{Saturation, Stats};
 use super::modes::ModeResult;
+use avc_ident::band::Band;
 use avc_ident::fsio::{write_atomic, WriteError};
 use std::path::{Path, PathBuf};
 
@@ -81,11 +82,11 @@ pub struct Results {
     /// Averages of the shortest run.
     pub averages: usize,
     /// The FRF band (first and last line), Hz.
-    pub band_hz: (f64, f64),
+    pub band_hz: Band,
     /// The band the disturbance excites (the manifest's `excitation_hz`), Hz.
-    pub excitation_hz: Option<[f64; 2]>,
+    pub excitation_hz: Option<Band>,
     /// The band of the RMS ratio and the amplifying bands ([`judged_band`]), Hz.
-    pub judged_band_hz: (f64, f64),
+    pub judged_band_hz: Band,
     /// The manifest's fault intervals (none: the key is left out).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<FaultInterval>,

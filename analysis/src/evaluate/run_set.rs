@@ -12,6 +12,7 @@ use super::results::{
 };
 use super::settings::{welch_plan, AnalyzeSettings};
 use crate::runs::{RunSet, OBSERVER_ERROR_CHANNEL, OPEN_LOOP};
+use avc_ident::band::Band;
 use avc_ident::record::TimeRecord;
 use avc_ident::spectral::{estimate_frf, Estimator, FrfEstimate, WelchConfig};
 
@@ -69,8 +70,10 @@ pub fn evaluate(set: &RunSet, settings: &AnalyzeSettings) -> Result<Evaluation, 
         .find(|((run, _), _)| run.0 == OPEN_LOOP)
         .map(|((run, est), keep)| Ok::<_, EvalError>((rms(&output_of(run, keep)?)?, &est.frf)))
         .transpose()?;
-    let f = frfs[0].frf.freqs_hz();
-    let band_hz = (f[0], f[f.len() - 1]);
+    let band_hz = frfs[0]
+        .frf
+        .span()
+        .ok_or_else(|| EvalError::Empty("the closed-loop FRF holds no line".into()))?;
     let judged_band_hz = judged_band(band_hz, m.excitation_hz)?;
     let runs = set
         .runs
@@ -106,8 +109,7 @@ pub fn evaluate(set: &RunSet, settings: &AnalyzeSettings) -> Result<Evaluation, 
                         &est.frf,
                         &m.output,
                         &m.disturbance,
-                        judged_band_hz.0,
-                        judged_band_hz.1,
+                        judged_band_hz,
                     )?,
                     modes: judge_modes(
                         open_frf,
@@ -127,9 +129,9 @@ pub fn evaluate(set: &RunSet, settings: &AnalyzeSettings) -> Result<Evaluation, 
                         judged_band_hz,
                     )?
                     .into_iter()
-                    .map(|(start_hz, end_hz, worst_db)| AmplificationBand {
-                        start_hz,
-                        end_hz,
+                    .map(|(band, worst_db)| AmplificationBand {
+                        start_hz: band.lo_hz(),
+                        end_hz: band.hi_hz(),
                         worst_db,
                     })
                     .collect(),
@@ -220,7 +222,7 @@ fn run_frfs<'a>(
     estimator: Estimator,
 ) -> Result<Vec<(String, FrfEstimate)>, EvalError> {
     runs.map(|(c, rec)| {
-        estimate_frf(rec, excitation, responses, config, estimator, None, None)
+        estimate_frf(rec, excitation, responses, config, estimator, Band::ALL)
             .map(|e| (c.clone(), e))
             .map_err(|source| EvalError::Spectral {
                 controller: c.clone(),

@@ -1,4 +1,9 @@
 use super::*;
+use avc_ident::band::Band;
+
+fn band(lo: f64, hi: f64) -> Band {
+    Band::new(lo, hi).unwrap()
+}
 use avc_ident::frf::Frf;
 use avc_ident::spectral::{Detrend, Overlap, WelchConfig};
 use avc_ident::window::Window;
@@ -44,7 +49,7 @@ fn attenuation_of_added_damping() {
     assert!((a[0].attenuation_db - 20.0).abs() < 0.5, "{:?}", a[0]);
     assert!(a[1].attenuation_db.abs() < 0.2, "{:?}", a[1]);
     assert!((a[0].open_peak_hz - 16.0).abs() < 0.2);
-    let r = band_rms_ratio(&open, &closed, "y", "d", 0.0, 500.0).unwrap();
+    let r = band_rms_ratio(&open, &closed, "y", "d", band(0.0, 500.0)).unwrap();
     assert!(r < 1.0 && r > 0.05, "{r}");
     // A closed loop that halves the response everywhere halves the band RMS.
     let half = Frf::new(
@@ -58,19 +63,21 @@ fn attenuation_of_added_damping() {
         None,
     )
     .unwrap();
-    assert!((band_rms_ratio(&open, &half, "y", "d", 10.0, 100.0).unwrap() - 0.5).abs() < 1e-14);
+    assert!(
+        (band_rms_ratio(&open, &half, "y", "d", band(10.0, 100.0)).unwrap() - 0.5).abs() < 1e-14
+    );
     assert_eq!(
-        band_rms_ratio(&open, &open, "y", "d", 0.0, 500.0).unwrap(),
+        band_rms_ratio(&open, &open, "y", "d", band(0.0, 500.0)).unwrap(),
         1.0
     );
-    let amp = amplification_bands(&closed, &open, "y", "d", 3.0, (0.0, 500.0)).unwrap();
+    let amp = amplification_bands(&closed, &open, "y", "d", 3.0, band(0.0, 500.0)).unwrap();
     assert!(
-        amplification_bands(&closed, &open, "y", "d", 3.0, (30.0, 500.0))
+        amplification_bands(&closed, &open, "y", "d", 3.0, band(30.0, 500.0))
             .unwrap()
             .is_empty()
     );
     assert_eq!(amp.len(), 1);
-    assert!(amp[0].0 < 16.0 && amp[0].1 > 16.0 && amp[0].2 > 19.0);
+    assert!(amp[0].0.lo_hz() < 16.0 && amp[0].0.hi_hz() > 16.0 && amp[0].1 > 19.0);
     assert!(matches!(
         attenuation_per_mode(&open, &closed, "y", "u", &[16.0], 0.05),
         Err(EvalError::MissingChannel { .. })
@@ -158,8 +165,8 @@ fn a_mode_outside_the_excitation_gets_no_number() {
     let closed = with_coh(resonances(&f, &[(16.0, 0.1, 1.0), (77.0, 0.04, 0.2)]));
     let modes = [16.0, 77.0];
     // The saturation chirp's band: only the 16 Hz mode is judged.
-    let band = Some([6.0, 25.0]);
-    let m = judge_modes(&open, &closed, "y", "d", &modes, 0.05, band).unwrap();
+    let chirp = Some(band(6.0, 25.0));
+    let m = judge_modes(&open, &closed, "y", "d", &modes, 0.05, chirp).unwrap();
     assert!(
         m[0].excited && m[0].attenuation_db().unwrap() > 15.0,
         "{:?}",
@@ -171,17 +178,29 @@ fn a_mode_outside_the_excitation_gets_no_number() {
     let m = judge_modes(&open, &closed, "y", "d", &modes, 0.05, None).unwrap();
     assert!(m[0].attenuation.is_some() && m[1].attenuation.is_none());
     // A wide band judges both; a mode beyond the FRF outside the band is no error.
-    let m = judge_modes(&open, &closed, "y", "d", &modes, 0.05, Some([0.0, 400.0])).unwrap();
+    let m = judge_modes(
+        &open,
+        &closed,
+        "y",
+        "d",
+        &modes,
+        0.05,
+        Some(band(0.0, 400.0)),
+    )
+    .unwrap();
     assert!(m.iter().all(|r| r.attenuation.is_some()));
-    assert!(judge_modes(&open, &closed, "y", "d", &[900.0], 0.05, band).is_ok());
+    assert!(judge_modes(&open, &closed, "y", "d", &[900.0], 0.05, chirp).is_ok());
     // The band of the ratios: the excitation within the FRF band.
-    assert_eq!(judged_band((0.125, 499.0), band).unwrap(), (6.0, 25.0));
-    assert_eq!(judged_band((0.125, 499.0), None).unwrap(), (0.125, 499.0));
+    let frf_band = band(0.125, 499.0);
+    assert_eq!(judged_band(frf_band, chirp).unwrap(), band(6.0, 25.0));
+    assert_eq!(judged_band(frf_band, None).unwrap(), frf_band);
     assert_eq!(
-        judged_band((0.125, 499.0), Some([0.0, 800.0])).unwrap(),
-        (0.125, 499.0)
+        judged_band(frf_band, Some(band(0.0, 800.0))).unwrap(),
+        frf_band
     );
-    assert!(judged_band((0.125, 499.0), Some([600.0, 800.0])).is_err());
+    assert!(judged_band(frf_band, Some(band(600.0, 800.0))).is_err());
+    // touching at one line only: no band to judge
+    assert!(judged_band(frf_band, Some(band(499.0, 800.0))).is_err());
 }
 
 #[test]

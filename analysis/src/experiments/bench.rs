@@ -242,9 +242,9 @@ impl Bench {
             .collect();
         let first = modes_hz.first().copied().unwrap_or(16.0);
         let cancelling_force_n = cancelling_force(&plant, &setup.actuators, u_max, &[first])?;
-        let (f0, f1) = Scenario::Saturation.band_hz(1.0 / ts);
+        let sweep = Scenario::Saturation.band_hz(1.0 / ts);
         let band: Vec<f64> = (0..=190)
-            .map(|k| f0 + (f1 - f0) * k as f64 / 190.0)
+            .map(|k| sweep.lo_hz() + sweep.width() * k as f64 / 190.0)
             .collect();
         let saturation_force_n =
             SATURATION_OVERLOAD * cancelling_force(&plant, &setup.actuators, u_max, &band)?;

@@ -140,7 +140,7 @@ pub fn run_scenario_with_faults(
             actuators: setup.actuators.clone(),
             u_max: setup.u_max,
             modes_hz: ctx.modes_hz().to_vec(),
-            excitation_hz: Some(scenario.band_hz(1.0 / ctx.design().config.ts).into()),
+            excitation_hz: Some(scenario.band_hz(1.0 / ctx.design().config.ts)),
             description: Some(description),
             faults: faults.iter().map(|f| f.to_string()).collect(),
         },

@@ -17,6 +17,7 @@
 //! controller that tries to cancel it needs more than the limit.
 
 use crate::signals::{BandNoise, Chirp, PulseTrain, SampleGrid, SignalError, Sweep};
+use avc_ident::band::Band;
 use avc_ident::spectral::{Detrend, Overlap, WelchConfig};
 use avc_ident::window::Window;
 
@@ -88,13 +89,14 @@ impl Scenario {
         }
     }
 
-    /// The frequency band the scenario excites, Hz (for the pulse: up to the Nyquist frequency).
-    pub fn band_hz(self, fs_hz: f64) -> (f64, f64) {
+    /// The frequency band the scenario excites (for the pulse: up to the Nyquist frequency;
+    /// open above when `fs_hz` is not a positive number).
+    pub fn band_hz(self, fs_hz: f64) -> Band {
         match self {
-            Scenario::Pulse => (0.0, 0.5 * fs_hz),
-            Scenario::Chirp => (1.0, 250.0),
-            Scenario::Random => (0.0, 800.0),
-            Scenario::Saturation => (6.0, 25.0),
+            Scenario::Pulse => Band::new(0.0, 0.5 * fs_hz).unwrap_or(Band::ALL),
+            Scenario::Chirp => Band::constant(1.0, 250.0),
+            Scenario::Random => Band::constant(0.0, 800.0),
+            Scenario::Saturation => Band::constant(6.0, 25.0),
         }
     }
 
@@ -113,10 +115,10 @@ impl Scenario {
     /// The sweep of a swept scenario (`chirp`, `saturation`: linear over its band, sweeping
     /// over the whole run) with peak `amplitude`; `None` for the others.
     pub fn chirp(self, fs_hz: f64, amplitude: f64) -> Option<Chirp> {
-        let (f0, f1) = self.band_hz(fs_hz);
+        let band = self.band_hz(fs_hz);
         matches!(self, Scenario::Chirp | Scenario::Saturation).then_some(Chirp {
-            f0,
-            f1,
+            f0: band.lo_hz(),
+            f1: band.hi_hz(),
             amplitude,
             sweep: Sweep::Linear,
         })
@@ -128,7 +130,7 @@ impl Scenario {
         if let Some(chirp) = self.chirp(grid.fs(), amplitude) {
             return chirp.sample(grid);
         }
-        let (f0, f1) = self.band_hz(grid.fs());
+        let band = self.band_hz(grid.fs());
         if self == Scenario::Pulse {
             PulseTrain {
                 period: 5.0,
@@ -139,8 +141,8 @@ impl Scenario {
             .sample(grid)
         } else {
             BandNoise {
-                f0,
-                f1,
+                f0: band.lo_hz(),
+                f1: band.hi_hz(),
                 rms: amplitude,
                 seed: RANDOM_SEED,
             }

@@ -34,10 +34,7 @@ pub const CONTROL_PERIOD_S: f64 = 5e-4;
 /// `avc rig measure --path plant --band 0:1000 --excitation multisine --control-period 0.0005`).
 pub const TUNE_PLANT: Experiment = Experiment {
     path: ExcitationPath::Plant,
-    band: Band {
-        f0: 0.0,
-        f1: 1000.0,
-    },
+    band: Band::constant(0.0, 1000.0),
     signal: Signal::Multisine {
         grid: Grid::Full,
         periods: 4,
@@ -134,8 +131,8 @@ fn plant_label(p: &IdentifiedModel) -> String {
     format!(
         "{} states, {}-{} Hz, continuous (Welch H1 at {} Hz)",
         p.spec.order,
-        p.spec.fmin_hz,
-        p.spec.fmax_hz,
+        p.spec.band.lo_hz(),
+        p.spec.band.hi_hz(),
         Rate::Analyser.fs_hz()
     )
 }

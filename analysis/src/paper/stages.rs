@@ -26,6 +26,7 @@ use crate::rig::measure::{MeasureError, Measurement};
 use crate::rig::truth::TruthModel;
 use avc_control::design::{DesignConfig, DesignError, RepetitiveDesign};
 use avc_control::internal_model::{generator_modes, InternalModelError};
+use avc_ident::band::Band;
 use avc_ident::discretize::expm;
 use avc_ident::frf::{Frf, FrfError};
 use avc_ident::identify::{IdentifyError, Target};
@@ -96,25 +97,22 @@ pub struct IdentSpec {
     /// Label in errors and tables.
     pub which: &'static str,
     pub order: usize,
-    /// Band used, Hz.
-    pub fmin_hz: f64,
-    pub fmax_hz: f64,
+    /// Band of the FRF lines used.
+    pub band: Band,
 }
 
 /// The plant: 6 states on 1–250 Hz.
 pub const PLANT: IdentSpec = IdentSpec {
     which: "plant",
     order: 6,
-    fmin_hz: 1.0,
-    fmax_hz: 250.0,
+    band: Band::constant(1.0, 250.0),
 };
 
 /// The disturbance path: 12 states on 1–800 Hz.
 pub const DISTURBANCE: IdentSpec = IdentSpec {
     which: "disturbance",
     order: 12,
-    fmin_hz: 1.0,
-    fmax_hz: 800.0,
+    band: Band::constant(1.0, 800.0),
 };
 
 /// An identified model with the data it was fitted to.
@@ -144,7 +142,7 @@ pub fn identify_as(
 ) -> Result<IdentifiedModel, StageError> {
     let which = spec.which;
     let frf = frf
-        .band(spec.fmin_hz, spec.fmax_hz)
+        .band(spec.band)
         .map_err(|source| StageError::Band { which, source })?;
     let options = Options {
         order: Order::Fixed(spec.order),

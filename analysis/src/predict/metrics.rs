@@ -4,6 +4,7 @@
 
 use super::{PredictError, PredictSettings};
 use crate::evaluate::{amplification_bands, attenuation_per_mode, band_rms_ratio, ModeAttenuation};
+use avc_ident::band::Band;
 use avc_ident::frf::Frf;
 use serde::Serialize;
 
@@ -37,7 +38,7 @@ pub struct PairMetrics {
     /// `sqrt(sum |T|^2 / sum |G_d|^2)` over the judged band ([`band_rms_ratio`]).
     pub band_rms_ratio: f64,
     /// The judged band: [`PredictSettings::band_hz`] clipped to the lines.
-    pub band_hz: (f64, f64),
+    pub band_hz: Band,
 }
 
 /// `20 log10(|closed| / |open|)` of pair `(i, j)` at each line (NaN where open is 0).
@@ -57,16 +58,16 @@ pub(super) fn pair_metrics(
 ) -> Result<Vec<PairMetrics>, PredictError> {
     let freqs = open.freqs_hz();
     let (first, last) = (freqs[0], freqs[freqs.len() - 1]);
-    let band = (settings.band_hz.0.max(first), settings.band_hz.1.min(last));
-    if band.0 > band.1 {
-        return Err(PredictError::BadSetting {
+    let band = Band::new(first, last)
+        .ok()
+        .and_then(|lines| settings.band_hz.intersection(lines))
+        .ok_or_else(|| PredictError::BadSetting {
             field: "band_hz",
             problem: format!(
-                "{:?} Hz holds no line (the lines span {first}..{last} Hz)",
+                "{} holds no line (the lines span {first}..{last} Hz)",
                 settings.band_hz
             ),
-        });
-    }
+        })?;
     let mut out = Vec::new();
     for (i, output) in open.outputs().iter().enumerate() {
         for (j, dist) in open.inputs().iter().enumerate() {
@@ -79,11 +80,8 @@ pub(super) fn pair_metrics(
                 settings.mode_window,
             )?;
             let db = ratio_db(open, closed, i, j);
-            let worst_in = |lo: f64, hi: f64| {
-                let (a, b) = (
-                    freqs.partition_point(|f| *f < lo),
-                    freqs.partition_point(|f| *f <= hi),
-                );
+            let worst_in = |band: Band| {
+                let std::ops::Range { start: a, end: b } = band.lines(freqs);
                 freqs[a..b]
                     .iter()
                     .zip(&db[a..b])
@@ -105,20 +103,20 @@ pub(super) fn pair_metrics(
             let amplification_bands =
                 amplification_bands(open, closed, output, dist, settings.amplification_db, band)?
                     .into_iter()
-                    .map(|(start_hz, end_hz, worst_db)| PredictedBand {
-                        start_hz,
-                        end_hz,
+                    .map(|(b, worst_db)| PredictedBand {
+                        start_hz: b.lo_hz(),
+                        end_hz: b.hi_hz(),
                         worst_db,
-                        worst_hz: worst_in(start_hz, end_hz).freq_hz,
+                        worst_hz: worst_in(b).freq_hz,
                     })
                     .collect();
-            let band_rms_ratio = band_rms_ratio(open, closed, output, dist, band.0, band.1)?;
+            let band_rms_ratio = band_rms_ratio(open, closed, output, dist, band)?;
             out.push(PairMetrics {
                 output: output.clone(),
                 disturbance: dist.clone(),
                 modes,
                 amplification_bands,
-                worst: worst_in(band.0, band.1),
+                worst: worst_in(band),
                 band_rms_ratio,
                 band_hz: band,
             });

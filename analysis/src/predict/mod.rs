@@ -60,6 +60,7 @@ use crate::evaluate::EvalError;
 use crate::experiments::ExperimentError;
 use avc_control::design::RepetitiveDesign;
 use avc_control::linear::{LinearController, LinearError};
+use avc_ident::band::Band;
 use avc_ident::frf::{Frf, FrfError};
 use avc_ident::lti::{LtiError, StateSpace};
 use avc_ident::pole_residue::PoleResidue;
@@ -137,8 +138,9 @@ pub struct PredictSettings {
     pub mode_window: f64,
     /// `|T| / |G_d|` above this (dB) is reported as an amplification band.
     pub amplification_db: f64,
-    /// Band of the amplification bands and the RMS ratio, Hz (clipped to the lines).
-    pub band_hz: (f64, f64),
+    /// Band of the amplification bands and the RMS ratio, Hz (clipped to the lines; open above:
+    /// up to the last line).
+    pub band_hz: Band,
 }
 
 impl Default for PredictSettings {
@@ -148,7 +150,7 @@ impl Default for PredictSettings {
             modes_hz: Vec::new(),
             mode_window: crate::evaluate::AnalyzeSettings::default().mode_window,
             amplification_db: 0.0,
-            band_hz: (0.0, f64::INFINITY),
+            band_hz: Band::ALL,
         }
     }
 }
@@ -174,24 +176,23 @@ impl PredictSettings {
                 format!("must be finite, found {}", self.amplification_db),
             );
         }
-        let (a, b) = self.band_hz;
-        if a.is_nan() || b.is_nan() || a >= b {
+        if self.band_hz.width() <= 0.0 {
             return bad(
                 "band_hz",
-                format!("must be an increasing pair, found {a}..{b}"),
+                format!("must have a positive width, found {}", self.band_hz),
             );
         }
         Ok(())
     }
 }
 
-/// The oscillatory modes of a model (Hz, ascending) inside `[lo, hi]`: the default modes of a
+/// The oscillatory modes of a model (Hz, ascending) inside `band`: the default modes of a
 /// prediction (the design plant's, identified from the measured FRF).
-pub fn model_modes_hz(sys: &StateSpace, lo: f64, hi: f64) -> Result<Vec<f64>, LtiError> {
+pub fn model_modes_hz(sys: &StateSpace, band: Band) -> Result<Vec<f64>, LtiError> {
     let mut f: Vec<f64> = sys
         .modes()?
         .into_iter()
-        .filter(|m| !m.real && m.zeta < 1.0 && m.freq_hz >= lo && m.freq_hz <= hi)
+        .filter(|m| !m.real && m.zeta < 1.0 && band.contains(m.freq_hz))
         .map(|m| m.freq_hz)
         .collect();
     f.sort_by(f64::total_cmp);

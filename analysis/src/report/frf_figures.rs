@@ -36,7 +36,7 @@ impl Responses {
         let fmin_hz = set
             .manifest
             .excitation_hz
-            .map_or(FMIN_HZ, |[f0, _]| f0.max(FMIN_HZ));
+            .map_or(FMIN_HZ, |band| band.lo_hz().max(FMIN_HZ));
         let mut r = Responses {
             labels: Vec::new(),
             styles: Vec::new(),

@@ -98,10 +98,10 @@ fn rms_ratio_figure(r: &Results, title: &str) -> Option<Result<Figure, FigureErr
     if bars.is_empty() {
         return None;
     }
-    let (f0, f1) = r.judged_band_hz;
+    let judged = r.judged_band_hz;
     let categories = [
         "time domain (whole record)".to_string(),
-        format!("FRF band {f0:.0}–{f1:.0} Hz"),
+        format!("FRF band {:.0}–{:.0} Hz", judged.lo_hz(), judged.hi_hz()),
     ];
     Some(bar_figure(
         title,

@@ -3,6 +3,7 @@ use super::windows::sweep_of;
 use super::*;
 use crate::figures::{Dash, Style};
 use crate::runs::Manifest;
+use avc_ident::band::Band;
 use avc_ident::record::TimeRecord;
 
 #[test]
@@ -23,7 +24,7 @@ fn simulated_scenarios_are_recognised_by_name_and_band() {
     let record =
         |n: usize| TimeRecord::new(2000.0, 0.0, vec!["shaker".into()], vec![vec![0.0; n]]).unwrap();
     let rec = record(24_000);
-    let set = |scenario: &str, band: Option<[f64; 2]>| RunSet {
+    let set = |scenario: &str, band: Option<(f64, f64)>| RunSet {
         manifest: Manifest {
             scenario: scenario.into(),
             controllers: vec!["open".into()],
@@ -32,23 +33,23 @@ fn simulated_scenarios_are_recognised_by_name_and_band() {
             actuators: vec![],
             u_max: 200.0,
             modes_hz: vec![16.0],
-            excitation_hz: band,
+            excitation_hz: band.map(|(lo, hi)| Band::new(lo, hi).unwrap()),
             description: None,
             faults: Vec::new(),
         },
         runs: vec![("open".into(), rec.clone())],
     };
     assert_eq!(
-        default_window(&set("pulse", Some([0.0, 1000.0]))),
+        default_window(&set("pulse", Some((0.0, 1000.0)))),
         Some(PULSE_WINDOW)
     );
-    let sat = set("saturation", Some([6.0, 25.0]));
+    let sat = set("saturation", Some((6.0, 25.0)));
     assert_eq!(sweep_of(&sat).map(|c| (c.f0, c.f1)), Some((6.0, 25.0)));
     // A user's runs that only share the name are not taken for the simulated scenario.
-    assert!(sweep_of(&set("saturation", Some([5.0, 30.0]))).is_none());
+    assert!(sweep_of(&set("saturation", Some((5.0, 30.0)))).is_none());
     assert_eq!(default_window(&set("pulse", None)), None);
     // a preview run ending before the window: the whole record
-    let mut short = set("random", Some([0.0, 800.0]));
+    let mut short = set("random", Some((0.0, 800.0)));
     assert_eq!(default_window(&short), Some(RANDOM_WINDOW));
     short.runs[0].1 = record(100);
     assert_eq!(default_window(&short), None);

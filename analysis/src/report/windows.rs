@@ -19,7 +19,7 @@ pub const SATURATION_WINDOW: (f64, f64) = (0.0, 10.0);
 pub(super) fn simulated_scenario(set: &RunSet) -> Option<Scenario> {
     let fs = set.runs.first()?.1.fs_hz();
     let scenario: Scenario = set.manifest.scenario.parse().ok()?;
-    (set.manifest.excitation_hz == Some(scenario.band_hz(fs).into())).then_some(scenario)
+    (set.manifest.excitation_hz == Some(scenario.band_hz(fs))).then_some(scenario)
 }
 
 /// The linear sweep behind `set` when it holds a swept scenario of `avc simulate` (`chirp`,

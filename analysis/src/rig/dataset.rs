@@ -25,7 +25,7 @@ use avc_ident::record::{record_to_csv, TimeRecord};
 /// The plant experiment (paper: multi-reference modal analysis over [0 250] Hz).
 pub const PLANT: Experiment = Experiment {
     path: ExcitationPath::Plant,
-    band: Band { f0: 0.0, f1: 250.0 },
+    band: Band::constant(0.0, 250.0),
     signal: Signal::Random { averages: 60 },
     rate: Rate::Analyser,
     seed: 1,
@@ -34,7 +34,7 @@ pub const PLANT: Experiment = Experiment {
 /// The disturbance-path experiment (paper: shaker, random [0 800] Hz, 60 averages).
 pub const DISTURBANCE: Experiment = Experiment {
     path: ExcitationPath::Disturbance,
-    band: Band { f0: 0.0, f1: 800.0 },
+    band: Band::constant(0.0, 800.0),
     signal: Signal::Random { averages: 60 },
     rate: Rate::Analyser,
     seed: 2,

@@ -2,66 +2,43 @@
 //! multisines (one period, repeated).
 //!
 //! The signal is built in the frequency domain: every DFT bin `k` of an `n`-sample record whose
-//! frequency `k fs / n` lies in `(f0, f1]` (and below Nyquist) gets an independent complex Gaussian
+//! frequency `k fs / n` lies in `(lo, hi]` ([`excites`]; and below Nyquist) gets an independent complex Gaussian
 //! amplitude, every other bin zero; the inverse real FFT gives a Gaussian signal whose spectrum is
 //! flat in the band and exactly zero outside it. Its period is the record, so it is also the exact
 //! sample sequence of a continuous band-limited signal: [`super::response`] turns it into exact
 //! samples of a continuous system's steady-state response. The result is scaled to the requested rms.
 
+pub use avc_ident::band::Band;
 use num_complex::Complex64;
 use rand::Rng;
 use rand_distr::StandardNormal;
 use realfft::RealFftPlanner;
 
-/// A frequency band `(f0, f1]` in Hz (DC is never excited).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Band {
-    pub f0: f64,
-    pub f1: f64,
-}
-
-/// Why a band cannot be used.
+/// Why a band cannot be excited at a sampling rate.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum BandError {
-    #[error("band `{0}`: expected F0:F1 in Hz")]
-    Syntax(String),
-    #[error("band {f0}:{f1} Hz: need 0 <= f0 < f1 <= fs/2 = {nyquist} Hz")]
-    Range { f0: f64, f1: f64, nyquist: f64 },
+pub enum ExcitationBandError {
+    /// An empty band, or one reaching above the Nyquist frequency.
+    #[error("excitation band {band}: need a positive width and an upper edge at most fs/2 = {nyquist} Hz")]
+    Range { band: Band, nyquist: f64 },
+    /// The band holds no measurable line (between the first line and Nyquist).
+    #[error("excitation band {band}: no line between df = {df_hz} Hz and Nyquist")]
+    NoLines { band: Band, df_hz: f64 },
 }
 
-impl Band {
-    /// Parse `F0:F1` (Hz), e.g. `0:800`.
-    pub fn parse(text: &str) -> Result<Self, BandError> {
-        let syntax = || BandError::Syntax(text.to_string());
-        let (a, b) = text.split_once(':').ok_or_else(syntax)?;
-        let f0 = a.trim().parse::<f64>().map_err(|_| syntax())?;
-        let f1 = b.trim().parse::<f64>().map_err(|_| syntax())?;
-        Ok(Self { f0, f1 })
+/// Check an excitation band against a sampling rate: a positive width, at most `fs / 2`.
+pub fn check_band(band: Band, fs: f64) -> Result<(), ExcitationBandError> {
+    let nyquist = 0.5 * fs;
+    if band.width() > 0.0 && band.hi_hz() <= nyquist {
+        Ok(())
+    } else {
+        Err(ExcitationBandError::Range { band, nyquist })
     }
+}
 
-    /// Check the band against a sampling rate.
-    pub fn check(&self, fs: f64) -> Result<(), BandError> {
-        let nyquist = 0.5 * fs;
-        if self.f0.is_finite()
-            && self.f1.is_finite()
-            && 0.0 <= self.f0
-            && self.f0 < self.f1
-            && self.f1 <= nyquist
-        {
-            Ok(())
-        } else {
-            Err(BandError::Range {
-                f0: self.f0,
-                f1: self.f1,
-                nyquist,
-            })
-        }
-    }
-
-    /// True if `f` (Hz) is excited.
-    pub fn contains(&self, f: f64) -> bool {
-        f > self.f0 && f <= self.f1
-    }
+/// Whether `band` excites the frequency `f_hz`: `lo < f <= hi` (the lower edge is not excited,
+/// so a band from 0 Hz leaves DC out).
+pub fn excites(band: Band, f_hz: f64) -> bool {
+    f_hz > band.lo_hz() && band.contains(f_hz)
 }
 
 /// `n` samples at `fs` of periodic Gaussian noise band-limited to `band`, with the given rms
@@ -167,7 +144,7 @@ fn band_bins(
     (0..bins).map(move |k| {
         let f = k as f64 * fs / n as f64;
         let nyquist_bin = n % 2 == 0 && k == bins - 1;
-        k > 0 && band.contains(f) && !nyquist_bin && pick(k)
+        k > 0 && excites(band, f) && !nyquist_bin && pick(k)
     })
 }
 
@@ -195,10 +172,7 @@ mod tests {
     fn spectrum_is_confined_to_the_band_and_rms_is_exact() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         let (n, fs) = (4096, 2048.0);
-        let band = Band {
-            f0: 100.0,
-            f1: 300.0,
-        };
+        let band = Band::new(100.0, 300.0).unwrap();
         let x = band_limited_noise(n, fs, band, 0.7, &mut rng);
         let rms = (x.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
         assert!((rms - 0.7).abs() < 1e-12);
@@ -211,7 +185,7 @@ mod tests {
         let peak = spec.iter().map(|z| z.norm()).fold(0.0, f64::max);
         for (k, z) in spec.iter().enumerate() {
             let f = k as f64 * fs / n as f64;
-            if !band.contains(f) {
+            if !excites(band, f) {
                 assert!(z.norm() < 1e-10 * peak, "bin {k} ({f} Hz) = {z}");
             }
         }
@@ -226,10 +200,7 @@ mod tests {
     fn multisine_blocks_are_orthogonal_turns_of_one_odd_grid() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let (n, fs) = (512, 512.0);
-        let band = Band {
-            f0: 10.0,
-            f1: 100.0,
-        };
+        let band = Band::new(10.0, 100.0).unwrap();
         let ms = Multisine::new(n, fs, band, Grid::Odd, 2, &mut rng);
         let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
         let spectrum = |x: Vec<f64>| {
@@ -255,21 +226,15 @@ mod tests {
     }
 
     #[test]
-    fn bands_are_parsed_and_checked() {
-        assert_eq!(Band::parse("0:800").unwrap(), Band { f0: 0.0, f1: 800.0 });
-        assert!(matches!(Band::parse("800"), Err(BandError::Syntax(_))));
-        assert!(matches!(Band::parse("a:b"), Err(BandError::Syntax(_))));
-        assert!(Band {
-            f0: 0.0,
-            f1: 1024.0
-        }
-        .check(2048.0)
-        .is_ok());
-        for (f0, f1) in [(0.0, 1100.0), (300.0, 200.0), (-1.0, 10.0)] {
+    fn excitation_bands_are_checked_against_the_rate() {
+        let band = |lo, hi| Band::new(lo, hi).unwrap();
+        assert!(check_band(band(0.0, 1024.0), 2048.0).is_ok());
+        for b in [band(0.0, 1100.0), band(300.0, 300.0), Band::ALL] {
             assert!(matches!(
-                Band { f0, f1 }.check(2048.0),
-                Err(BandError::Range { .. })
+                check_band(b, 2048.0),
+                Err(ExcitationBandError::Range { .. })
             ));
         }
+        assert!(!excites(band(100.0, 300.0), 100.0) && excites(band(100.0, 300.0), 300.0));
     }
 }

@@ -36,7 +36,9 @@
 //! 1 the noise, so the same seed always gives the same bytes.
 
 use super::config::{RigConfig, Structure};
-use super::excitation::{band_limited_noise, Band, BandError, Grid, Multisine};
+use super::excitation::{
+    band_limited_noise, check_band, Band, ExcitationBandError, Grid, Multisine,
+};
 use super::hardware::{add_noise, Converter, Sensor};
 use super::response::periodic_response;
 use super::sampled::sampled_truth;
@@ -149,7 +151,7 @@ pub struct Experiment {
 #[derive(Debug, thiserror::Error)]
 pub enum MeasureError {
     #[error(transparent)]
-    Band(#[from] BandError),
+    Band(#[from] ExcitationBandError),
     #[error("averages must be at least 1")]
     ZeroAverages,
     #[error("a multisine needs at least 2 periods per block (for the noise estimate), found {0}")]
@@ -231,7 +233,7 @@ impl Experiment {
             }
         }
         let fs = self.rate.fs_hz();
-        self.band.check(fs)?;
+        check_band(self.band, fs)?;
         match self.signal {
             Signal::Random { averages: 0 } => return Err(MeasureError::ZeroAverages),
             Signal::Multisine { periods, .. } if periods < 2 => {
@@ -346,10 +348,14 @@ impl Experiment {
         let fs = self.rate.fs_hz();
         let df = fs / line_period(fs) as f64;
         // The Nyquist line is never excited.
-        let (fmin, fmax) = (
-            Some(self.band.f0.max(df)),
-            Some(self.band.f1.min(0.5 * fs - 0.5 * df)),
-        );
+        let no_lines = ExcitationBandError::NoLines {
+            band: self.band,
+            df_hz: df,
+        };
+        let lines = Band::new(df, 0.5 * fs - 0.5 * df)
+            .ok()
+            .and_then(|measurable| self.band.intersection(measurable))
+            .ok_or(no_lines)?;
         let estimate = match self.signal {
             Signal::Random { .. } => Estimate::Welch(estimate_frf(
                 &record,
@@ -357,8 +363,7 @@ impl Experiment {
                 &[LDV],
                 &paper_welch(fs),
                 Estimator::H1,
-                fmin,
-                fmax,
+                lines,
             )?),
             Signal::Multisine { .. } => {
                 let layout = PeriodicConfig {
@@ -371,8 +376,7 @@ impl Experiment {
                     &driven,
                     &[LDV],
                     &layout,
-                    fmin,
-                    fmax,
+                    lines,
                 )?)
             }
         };
@@ -418,7 +422,8 @@ pub fn describe(config: &RigConfig, e: &Experiment) -> String {
     };
     format!(
         "avc rig measure: {structure} rig, path {path}, band {}:{} Hz, {signal}{rate}",
-        e.band.f0, e.band.f1
+        e.band.lo_hz(),
+        e.band.hi_hz()
     )
 }
 
@@ -530,7 +535,7 @@ mod tests {
         let truth = TruthModel::new(&config).unwrap();
         let e = Experiment {
             path: ExcitationPath::Plant,
-            band: Band { f0: 0.0, f1: 800.0 },
+            band: Band::new(0.0, 800.0).unwrap(),
             signal: Signal::Multisine {
                 grid: Grid::Full,
                 periods: 4,
@@ -588,10 +593,7 @@ mod tests {
     fn quick(seed: u64) -> Experiment {
         Experiment {
             path: ExcitationPath::Disturbance,
-            band: Band {
-                f0: 20.0,
-                f1: 300.0,
-            },
+            band: Band::new(20.0, 300.0).unwrap(),
             signal: Signal::Random { averages: 2 },
             rate: Rate::Analyser,
             seed,
@@ -627,10 +629,7 @@ mod tests {
         config.delay.computation_s = 0.1e-3;
         let truth = TruthModel::new(&config).unwrap();
         let e = Experiment {
-            band: Band {
-                f0: 100.0,
-                f1: 800.0,
-            },
+            band: Band::new(100.0, 800.0).unwrap(),
             ..quick(1)
         };
         let m = e.run(&config).unwrap();
@@ -669,10 +668,7 @@ mod tests {
         };
         assert!(matches!(e.run(&config), Err(MeasureError::ZeroAverages)));
         let e = Experiment {
-            band: Band {
-                f0: 0.0,
-                f1: 2000.0,
-            },
+            band: Band::new(0.0, 2000.0).unwrap(),
             ..quick(1)
         };
         assert!(matches!(e.run(&config), Err(MeasureError::Band(_))));

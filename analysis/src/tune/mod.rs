@@ -41,6 +41,7 @@ pub use search::{
 use crate::paper::stages::StageError;
 use crate::predict::PredictError;
 use avc_control::design::DesignError;
+use avc_ident::band::BandError;
 use avc_ident::frf::FrfError;
 
 /// Why a tuning cannot be done.
@@ -63,6 +64,9 @@ pub enum TuneError {
     /// The plant FRF shows no resonance in a band the search needs.
     #[error("the plant FRF has no resonance in {lo}..{hi} Hz (nothing to attenuate)")]
     NoResonance { lo: f64, hi: f64 },
+    /// An FRF ends below the lowest line a design model is fitted from.
+    #[error("the band of a design model's fit: {0}")]
+    Band(#[from] BandError),
     /// An FRF lacks what the design needs, or is malformed.
     #[error("{0}")]
     Frf(#[from] FrfError),

@@ -2,6 +2,7 @@
 
 use super::TuneError;
 use crate::paper::stages::{disturbance_generator, identify, identify_as, IdentSpec, StageError};
+use avc_ident::band::Band;
 use avc_ident::frf::Frf;
 use avc_ident::identify::Target;
 use avc_ident::lti::StateSpace;
@@ -15,10 +16,10 @@ const PROMINENCE_DB: f64 = 10.0;
 /// The lowest line identification uses (Hz): the patches have no static path to the velocity.
 const FMIN_HZ: f64 = 1.0;
 
-/// The resonances of an FRF in `[lo, hi]` Hz (ascending): the lines where the sum of `|H|` over
-/// every channel pair is the largest within +-3 % and at least 10 dB above its median over
-/// +-15 %. The same rule serves every beam: no frequency of this rig is built in.
-pub fn resonances(frf: &Frf, lo: f64, hi: f64) -> Vec<f64> {
+/// The resonances of an FRF in `band` (ascending; never below 1 Hz): the lines where the sum of
+/// `|H|` over every channel pair is the largest within +-3 % and at least 10 dB above its median
+/// over +-15 %. The same rule serves every beam: no frequency of this rig is built in.
+pub fn resonances(frf: &Frf, band: Band) -> Vec<f64> {
     let f = frf.freqs_hz();
     let mag: Vec<f64> = frf
         .h()
@@ -37,7 +38,7 @@ pub fn resonances(frf: &Frf, lo: f64, hi: f64) -> Vec<f64> {
     };
     let mut out = Vec::new();
     for (k, &fk) in f.iter().enumerate() {
-        if fk < lo.max(FMIN_HZ) || fk > hi || !mag[k].is_finite() {
+        if fk < FMIN_HZ || !band.contains(fk) || !mag[k].is_finite() {
             continue;
         }
         let peak = range(fk, PEAK_WINDOW);
@@ -59,8 +60,8 @@ pub fn resonances(frf: &Frf, lo: f64, hi: f64) -> Vec<f64> {
 pub struct PlantModel {
     /// `0-250 Hz, 6 states`-like label.
     pub label: String,
-    /// Band of the fit, Hz.
-    pub band_hz: (f64, f64),
+    /// Band of the fit.
+    pub band: Band,
     /// Continuous (or discrete at the control period, from a control-rate FRF), the FRF's
     /// channels.
     pub model: StateSpace,
@@ -93,7 +94,7 @@ impl DesignModels {
         plant_target: Target,
     ) -> Result<Self, TuneError> {
         let plant_hi = plant.freqs_hz().last().copied().unwrap_or(0.0);
-        let plant_modes_hz = resonances(plant, 0.0, plant_hi);
+        let plant_modes_hz = resonances(plant, Band::ALL);
         if plant_modes_hz.is_empty() {
             return Err(TuneError::NoResonance {
                 lo: FMIN_HZ,
@@ -114,29 +115,28 @@ impl DesignModels {
             {
                 continue;
             }
+            let band = Band::new(FMIN_HZ, hi)?;
             let spec = IdentSpec {
                 which: "plant",
                 order: 2 * n,
-                fmin_hz: FMIN_HZ,
-                fmax_hz: hi,
+                band,
             };
             let id = identify_as(plant, spec, plant_target)?;
             plants.push(PlantModel {
                 label: format!("{FMIN_HZ}-{hi:.0} Hz, {} states", 2 * n),
-                band_hz: (FMIN_HZ, hi),
+                band,
                 model: id.model,
                 fit: id.fit.overall,
             });
         }
         let dist_hi = disturbance.freqs_hz().last().copied().unwrap_or(0.0);
-        let dist_modes = resonances(disturbance, 0.0, dist_hi).len().max(1);
+        let dist_modes = resonances(disturbance, Band::ALL).len().max(1);
         let path = identify(
             disturbance,
             IdentSpec {
                 which: "disturbance",
                 order: 2 * dist_modes,
-                fmin_hz: FMIN_HZ,
-                fmax_hz: dist_hi,
+                band: Band::new(FMIN_HZ, dist_hi)?,
             },
         )?;
         let generator = disturbance_generator(&path.model).map_err(|source| {

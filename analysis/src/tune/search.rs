@@ -4,6 +4,7 @@ use super::models::DesignModels;
 use super::TuneError;
 use crate::predict::{predict_design, MeasuredLoop, PredictSettings, Sampling};
 use avc_control::design::{DesignConfig, RepetitiveDesign};
+use avc_ident::band::Band;
 use avc_ident::frf::Frf;
 use avc_ident::identify::Target;
 use serde::Serialize;
@@ -30,8 +31,8 @@ pub struct TuneSettings {
     /// How many of the plant FRF's lowest resonances are the modes maximised (the paper's three:
     /// the modes of its 0-250 Hz plant band).
     pub target_modes: usize,
-    /// The band over which amplification is bounded (Hz).
-    pub judged_hz: (f64, f64),
+    /// The band over which amplification is bounded (Hz; closed, of positive width).
+    pub judged_hz: Band,
     /// Largest predicted amplification `|T| / |G_d|` allowed on any line of the judged band (dB).
     pub amplification_db: f64,
     /// Smallest return-difference margin `sigma_min(I - L)` allowed over the lines.
@@ -82,7 +83,7 @@ impl Default for TuneSettings {
     fn default() -> Self {
         TuneSettings {
             target_modes: 3,
-            judged_hz: (5.0, 800.0),
+            judged_hz: Band::constant(5.0, 800.0),
             amplification_db: 3.0,
             margin: 0.5,
             sampling: Sampling::Analyser,
@@ -98,11 +99,13 @@ impl TuneSettings {
         if self.target_modes == 0 {
             return bad("target_modes", "must be at least 1".into());
         }
-        let (a, b) = self.judged_hz;
-        if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b) {
+        if self.judged_hz.is_open() || self.judged_hz.width() <= 0.0 {
             return bad(
                 "judged_hz",
-                format!("must be an increasing pair, found {a}..{b}"),
+                format!(
+                    "must be closed, of positive width, found {}",
+                    self.judged_hz
+                ),
             );
         }
         if !self.amplification_db.is_finite() {
@@ -432,10 +435,10 @@ pub fn tune(
         [.., a, b] => b - a,
         _ => 0.0,
     };
-    if plant_hz + 2.0 * spacing < settings.judged_hz.1 * (1.0 - 1e-9) {
+    if plant_hz + 2.0 * spacing < settings.judged_hz.hi_hz() * (1.0 - 1e-9) {
         return Err(TuneError::BandNotMeasured {
             plant_hz,
-            judged_hz: settings.judged_hz.1,
+            judged_hz: settings.judged_hz.hi_hz(),
         });
     }
     let plant_target = match settings.sampling {
@@ -615,7 +618,7 @@ mod tests {
     /// Judged over what the embedded 0-250 Hz plant FRF covers.
     fn narrow() -> TuneSettings {
         TuneSettings {
-            judged_hz: (5.0, 250.0),
+            judged_hz: Band::constant(5.0, 250.0),
             ..TuneSettings::default()
         }
     }

@@ -102,7 +102,11 @@ fn mpc_attenuates_the_first_modes_on_random_noise() {
             .iter()
             .map(|b| (b.start_hz, b.end_hz))
             .collect();
-        assert_eq!(bands, AWAY_BANDS_HZ, "{}", run.controller);
+        let want: Vec<(f64, f64)> = AWAY_BANDS_HZ
+            .iter()
+            .map(|b| (b.lo_hz(), b.hi_hz()))
+            .collect();
+        assert_eq!(bands, want, "{}", run.controller);
         for b in &run.coherence_away {
             assert!(
                 b.min > COHERENCE_REQUIRED && b.away_lines > b.lines / 2,

@@ -49,7 +49,7 @@ fn multisine_frfs() -> (Frf, Frf) {
     let measure = |path, f1, seed| {
         let e = Experiment {
             path,
-            band: Band { f0: 0.0, f1 },
+            band: Band::new(0.0, f1).unwrap(),
             signal: Signal::Multisine {
                 grid: Grid::Full,
                 periods: 4,
@@ -256,10 +256,7 @@ fn control_rate_frfs(rig: &RigConfig, ts: f64) -> (Frf, Frf) {
     let measure = |path, seed| {
         let e = Experiment {
             path,
-            band: Band {
-                f0: 0.0,
-                f1: 1000.0,
-            },
+            band: Band::new(0.0, 1000.0).unwrap(),
             signal: Signal::Multisine {
                 grid: Grid::Full,
                 periods: 2,
@@ -416,7 +413,7 @@ fn bad_inputs_are_named_errors() {
         "{e}"
     );
     // a disturbance FRF on another grid
-    let coarse = dist.band(0.0, 100.0).unwrap();
+    let coarse = dist.band(Band::new(0.0, 100.0).unwrap()).unwrap();
     let thinned = Frf::new(
         coarse.freqs_hz().iter().map(|f| f * 1.5).collect(),
         coarse.outputs().to_vec(),
@@ -444,7 +441,7 @@ fn bad_inputs_are_named_errors() {
             ..PredictSettings::default()
         },
         PredictSettings {
-            band_hz: (f64::NAN, 10.0),
+            band_hz: Band::new(10.0, 10.0).unwrap(),
             ..PredictSettings::default()
         },
     ] {

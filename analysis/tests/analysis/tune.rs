@@ -42,10 +42,7 @@ fn control_rate_tuning_is_stable_where_modes_fold() {
     let measure = |path, seed| {
         Experiment {
             path,
-            band: Band {
-                f0: 0.0,
-                f1: 1000.0,
-            },
+            band: Band::new(0.0, 1000.0).unwrap(),
             signal: Signal::Multisine {
                 grid: Grid::Full,
                 periods: 2,

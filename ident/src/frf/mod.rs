@@ -15,6 +15,7 @@
 //! [`crate::spectral::welch_std`]); it must be `>= 0` or `inf` (a line with no information).
 //! [`frf_to_csv`] writes the re/im form with shortest round-trip decimals.
 
+use crate::band::Band;
 use crate::fsio::WriteError;
 use crate::table::{push_f64, Delimiter, Table, TableError};
 use faer::Mat;
@@ -67,13 +68,8 @@ pub enum FrfError {
         available: String,
     },
     /// A band holds no line of the FRF.
-    #[error("no line in the band [{fmin}, {fmax}] Hz (the FRF spans {first} to {last} Hz)")]
-    EmptyBand {
-        fmin: f64,
-        fmax: f64,
-        first: f64,
-        last: f64,
-    },
+    #[error("no line in the band {band} (the FRF spans {first} to {last} Hz)")]
+    EmptyBand { band: Band, first: f64, last: f64 },
 }
 
 /// A pair whose coherence holds values outside [0, 1] or NaN.
@@ -321,14 +317,18 @@ impl Frf {
         Ok(out)
     }
 
-    /// The lines with `fmin <= f <= fmax`; an empty band is an error.
-    pub fn band(&self, fmin: f64, fmax: f64) -> Result<Frf, FrfError> {
-        let lo = self.freqs_hz.partition_point(|&f| f < fmin);
-        let hi = self.freqs_hz.partition_point(|&f| f <= fmax);
+    /// The band from the first line to the last (`None` without lines).
+    pub fn span(&self) -> Option<Band> {
+        let (first, last) = (self.freqs_hz.first()?, self.freqs_hz.last()?);
+        Band::new(*first, *last).ok()
+    }
+
+    /// The lines inside `band` (both edges included); a band without a line is an error.
+    pub fn band(&self, band: Band) -> Result<Frf, FrfError> {
+        let std::ops::Range { start: lo, end: hi } = band.lines(&self.freqs_hz);
         if lo >= hi {
             return Err(FrfError::EmptyBand {
-                fmin,
-                fmax,
+                band,
                 first: self.freqs_hz.first().copied().unwrap_or(f64::NAN),
                 last: self.freqs_hz.last().copied().unwrap_or(f64::NAN),
             });

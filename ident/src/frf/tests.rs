@@ -69,7 +69,7 @@ fn std_columns_round_trip_and_follow_select_and_band() {
     let s = a
         .select(&["shaker"], &["acc"])
         .unwrap()
-        .band(0.1, 1.0)
+        .band(Band::new(0.1, 1.0).unwrap())
         .unwrap();
     assert_eq!(s.std().unwrap()[0][(0, 0)], 0.03);
     // Old files (no .std) read as before.
@@ -113,10 +113,13 @@ fn select_and_band() {
         a.select(&["nope"], &["acc"]),
         Err(FrfError::UnknownChannel { .. })
     ));
-    let b = a.band(0.1, 0.25).unwrap();
+    let b = a.band(Band::new(0.1, 0.25).unwrap()).unwrap();
     assert_eq!(b.freqs_hz(), [0.125, 0.25]);
     assert_eq!(b.h()[0], a.h()[1]);
-    assert!(matches!(a.band(2.0, 3.0), Err(FrfError::EmptyBand { .. })));
+    assert!(matches!(
+        a.band(Band::new(2.0, 3.0).unwrap()),
+        Err(FrfError::EmptyBand { .. })
+    ));
 }
 
 fn err(text: &str) -> String {

@@ -87,7 +87,7 @@ fn noise_free_mimo_multisine_gives_the_exact_frf() {
         blocks: 2,
         transient_periods: 1,
     };
-    let e = estimate_frf_periodic(&rec, &["u1", "u2"], &["y"], &c, None, None).unwrap();
+    let e = estimate_frf_periodic(&rec, &["u1", "u2"], &["y"], &c, Band::ALL).unwrap();
     assert_eq!(e.frf.nfreqs(), 99);
     assert_eq!((e.periods, e.blocks, e.df_hz), (3, 2, 1.0 / N as f64));
     // Lines 100..=128 of the band are not excited.
@@ -114,7 +114,7 @@ fn without_the_transient_period_the_first_period_biases_the_estimate() {
         transient_periods: t,
     };
     let worst = |t| {
-        let e = estimate_frf_periodic(&rec, &["u1", "u2"], &["y"], &keep(t), None, None).unwrap();
+        let e = estimate_frf_periodic(&rec, &["u1", "u2"], &["y"], &keep(t), Band::ALL).unwrap();
         e.frf
             .freqs_hz()
             .iter()
@@ -142,7 +142,7 @@ fn the_standard_deviation_matches_the_scatter_of_the_estimate() {
     let mut count = 0;
     for seed in 0..20 {
         let rec = record(&g, N, &lines, 1, 9, 0.02, seed);
-        let e = estimate_frf_periodic(&rec, &["u1"], &["y"], &c, None, None).unwrap();
+        let e = estimate_frf_periodic(&rec, &["u1"], &["y"], &c, Band::ALL).unwrap();
         let std = e.frf.std().unwrap();
         for (k, &f) in e.frf.freqs_hz().iter().enumerate() {
             let err = (e.frf.h()[k][(0, 0)] - g[0].g(f)).norm_sqr();
@@ -167,8 +167,14 @@ fn an_odd_grid_keeps_the_excited_lines_of_the_band() {
         blocks: 1,
         transient_periods: 1,
     };
-    let e = estimate_frf_periodic(&rec, &["u1"], &["y"], &c, Some(10.0 / N as f64), Some(0.25))
-        .unwrap();
+    let e = estimate_frf_periodic(
+        &rec,
+        &["u1"],
+        &["y"],
+        &c,
+        Band::new(10.0 / N as f64, 0.25).unwrap(),
+    )
+    .unwrap();
     let kept: Vec<usize> = e
         .frf
         .freqs_hz()
@@ -185,7 +191,7 @@ fn bad_layouts_are_named_errors() {
     let lines: Vec<usize> = (1..100).collect();
     let rec = record(&g, N, &lines, 2, 3, 0.0, 1);
     let run = |c: PeriodicConfig, ex: &[&str]| {
-        estimate_frf_periodic(&rec, ex, &["y"], &c, None, None).unwrap_err()
+        estimate_frf_periodic(&rec, ex, &["y"], &c, Band::ALL).unwrap_err()
     };
     let c = |period, blocks, transient_periods| PeriodicConfig {
         period,
@@ -223,11 +229,17 @@ fn bad_layouts_are_named_errors() {
     // Both blocks the same excitation: two inputs cannot be told apart.
     let same = record(&g, N, &lines, 1, 6, 0.0, 1);
     assert!(matches!(
-        estimate_frf_periodic(&same, &["u1", "u2"], &["y"], &c(N, 2, 1), None, None),
+        estimate_frf_periodic(&same, &["u1", "u2"], &["y"], &c(N, 2, 1), Band::ALL),
         Err(PeriodicError::Singular { .. })
     ));
     assert!(matches!(
-        estimate_frf_periodic(&rec, &["u1"], &["y"], &c(N, 2, 1), Some(0.45), None),
+        estimate_frf_periodic(
+            &rec,
+            &["u1"],
+            &["y"],
+            &c(N, 2, 1),
+            Band::above(0.45).unwrap()
+        ),
         Err(PeriodicError::NoExcitedLines { .. })
     ));
 }

@@ -1,6 +1,7 @@
 //! Records with gaps (issue 17): `NaN` marks a missing sample in a record read or built "with
 //! gaps" (refused otherwise), and Welch leaves the segments holding one out of the average.
 
+use avc_ident::band::Band;
 use avc_ident::record::{parse_record, parse_record_with_gaps, TimeRecord};
 use avc_ident::spectral::{
     estimate_frf, Detrend, Estimator, Overlap, SpectralError, Welch, WelchConfig,
@@ -50,17 +51,8 @@ fn welch_drops_the_segments_with_a_missing_sample() {
     let gapped = TimeRecord::with_gaps(100.0, 0.0, names.clone(), vec![xg, yg]).unwrap();
     let cut = |v: &[f64]| [&v[..5 * n], &v[6 * n..]].concat();
     let complete = TimeRecord::new(100.0, 0.0, names, vec![cut(&x), cut(&y)]).unwrap();
-    let a = estimate_frf(&gapped, &["x"], &["y"], &config, Estimator::H1, None, None).unwrap();
-    let b = estimate_frf(
-        &complete,
-        &["x"],
-        &["y"],
-        &config,
-        Estimator::H1,
-        None,
-        None,
-    )
-    .unwrap();
+    let a = estimate_frf(&gapped, &["x"], &["y"], &config, Estimator::H1, Band::ALL).unwrap();
+    let b = estimate_frf(&complete, &["x"], &["y"], &config, Estimator::H1, Band::ALL).unwrap();
     assert_eq!((a.averages, a.dropped_segments), (15, 1));
     assert_eq!((b.averages, b.dropped_segments), (15, 0));
     for (ha, hb) in a.frf.h().iter().zip(b.frf.h()) {

@@ -1,5 +1,6 @@
 //! The Welch estimator against scipy 1.17 on the vectors in `tests/data/` (see its README).
 
+use avc_ident::band::Band;
 use avc_ident::record::{RecordError, TimeRecord};
 use avc_ident::spectral::{
     estimate_frf, CrossSpectra, Detrend, Estimator, Overlap, SpectralError, Welch, WelchConfig,
@@ -224,8 +225,7 @@ fn multi_input_h1_and_multiple_coherence_match_scipy() {
         &["y"],
         &cfg,
         Estimator::H1,
-        None,
-        None,
+        Band::ALL,
     )
     .unwrap();
     let r = load("welch_mimo_small_h1.csv");
@@ -268,7 +268,15 @@ fn square_h2_inverts_a_known_system_and_siso_h2_agrees() {
     let cfg = config(256, 128, Window::Hann, Detrend::Constant);
     let m = [[2.0, -1.0], [0.5, 3.0]];
     for est in [Estimator::H1, Estimator::H2] {
-        let e = estimate_frf(&rec, &["a", "b"], &["p", "q"], &cfg, est, Some(1.0), None).unwrap();
+        let e = estimate_frf(
+            &rec,
+            &["a", "b"],
+            &["p", "q"],
+            &cfg,
+            est,
+            Band::above(1.0).unwrap(),
+        )
+        .unwrap();
         for h in e.frf.h() {
             for (i, row) in m.iter().enumerate() {
                 for (j, &v) in row.iter().enumerate() {
@@ -278,19 +286,19 @@ fn square_h2_inverts_a_known_system_and_siso_h2_agrees() {
         }
     }
     assert!(matches!(
-        estimate_frf(&rec, &["a", "b"], &["p"], &cfg, Estimator::H2, None, None),
+        estimate_frf(&rec, &["a", "b"], &["p"], &cfg, Estimator::H2, Band::ALL),
         Err(SpectralError::H2NotSquare { m: 2, p: 1 })
     ));
     assert!(matches!(
-        estimate_frf(&rec, &["a"], &["a"], &cfg, Estimator::H1, None, None),
+        estimate_frf(&rec, &["a"], &["a"], &cfg, Estimator::H1, Band::ALL),
         Err(SpectralError::Record(RecordError::DuplicatedChannel(_)))
     ));
     assert!(matches!(
-        estimate_frf(&rec, &["nope"], &["p"], &cfg, Estimator::H1, None, None),
+        estimate_frf(&rec, &["nope"], &["p"], &cfg, Estimator::H1, Band::ALL),
         Err(SpectralError::Record(_))
     ));
     // One excitation, two responses: H2 per response is P_yy / P_yx.
-    let e = estimate_frf(&rec, &["a"], &["p", "q"], &cfg, Estimator::H2, None, None).unwrap();
+    let e = estimate_frf(&rec, &["a"], &["p", "q"], &cfg, Estimator::H2, Band::ALL).unwrap();
     let mut w = Welch::new(FS, &cfg).unwrap();
     let chans = [rec.channel("a").unwrap(), rec.channel("q").unwrap()];
     let cs = w.cross_spectra(&chans).unwrap();
@@ -320,8 +328,7 @@ fn pure_delay_gives_negative_phase_slope() {
         &["y"],
         &cfg,
         Estimator::H1,
-        Some(1.0),
-        Some(200.0),
+        Band::new(1.0, 200.0).unwrap(),
     )
     .unwrap();
     let f = e.frf.freqs_hz();

@@ -117,7 +117,8 @@ pub fn claims(scenarios: &[ScenarioSummary], design: &DesignSummary, u_max: f64)
                 b < a && b < 1.0,
                 format!(
                     "random, closed/open FRF RMS over {}-{} Hz: MPC+DRC {b:.4} vs MPC {a:.4}",
-                    NOMINAL_BAND_HZ.0, NOMINAL_BAND_HZ.1
+                    NOMINAL_BAND_HZ.lo_hz(),
+                    NOMINAL_BAND_HZ.hi_hz()
                 ),
             ),
             _ => missing(c2),
@@ -245,7 +246,8 @@ fn further_claims(scenarios: &[ScenarioSummary], design: &DesignSummary) -> Vec<
                 format!(
                     "chirp, closed/open FRF RMS over {}-{} Hz: MPC {m:.4}, MPC+DRC {d:.4} vs PID \
                      {p:.4}",
-                    UPPER_BAND_HZ.0, UPPER_BAND_HZ.1
+                    UPPER_BAND_HZ.lo_hz(),
+                    UPPER_BAND_HZ.hi_hz()
                 ),
             ),
             _ => missing(c),
@@ -293,7 +295,14 @@ fn further_claims(scenarios: &[ScenarioSummary], design: &DesignSummary) -> Vec<
             format!(
                 "random, {}-{} Hz, smallest / median coherence: MPC {:.3} / {:.3}, MPC+DRC {:.3} \
                  / {:.3}, PID {:.3} / {:.3} (MPCs >= {CLOSE_TO_ONE} and PID lower needed)",
-                FIRST_MODE_ZOOM_HZ.0, FIRST_MODE_ZOOM_HZ.1, m[0], m[1], d[0], d[1], p[0], p[1]
+                FIRST_MODE_ZOOM_HZ.lo_hz(),
+                FIRST_MODE_ZOOM_HZ.hi_hz(),
+                m[0],
+                m[1],
+                d[0],
+                d[1],
+                p[0],
+                p[1]
             ),
         ),
         _ => missing(c),
@@ -313,8 +322,8 @@ fn further_claims(scenarios: &[ScenarioSummary], design: &DesignSummary) -> Vec<
                 format!(
                     "random, MPC controller FRF ldv -> actuators (coherent lines, {}-{} Hz): \
                      largest peaks at {} Hz; modes {:.1} and {:.1} Hz (within {:.0} % needed)",
-                    NOMINAL_BAND_HZ.0,
-                    NOMINAL_BAND_HZ.1,
+                    NOMINAL_BAND_HZ.lo_hz(),
+                    NOMINAL_BAND_HZ.hi_hz(),
                     peaks
                         .iter()
                         .map(|f| format!("{f:.1}"))
@@ -342,7 +351,8 @@ fn further_claims(scenarios: &[ScenarioSummary], design: &DesignSummary) -> Vec<
                 format!(
                     "random, closed/open FRF RMS over {}-{} Hz: MPC {m:.4}, MPC+DRC {d:.4} (< 1 \
                      needed)",
-                    BEYOND_MODEL_BAND_HZ.0, BEYOND_MODEL_BAND_HZ.1
+                    BEYOND_MODEL_BAND_HZ.lo_hz(),
+                    BEYOND_MODEL_BAND_HZ.hi_hz()
                 ),
             ),
             _ => missing(c),
@@ -361,7 +371,9 @@ pub(super) fn coherence_claim(scenarios: &[ScenarioSummary]) -> Claim {
     let whole = |c: &ControllerSummary| {
         c.coherence_away
             .iter()
-            .find(|b| (b.start_hz, b.end_hz) == AWAY_BANDS_HZ[0])
+            .find(|b| {
+                (b.start_hz, b.end_hz) == (AWAY_BANDS_HZ[0].lo_hz(), AWAY_BANDS_HZ[0].hi_hz())
+            })
             .copied()
     };
     let random = scenarios
@@ -384,8 +396,8 @@ pub(super) fn coherence_claim(scenarios: &[ScenarioSummary]) -> Claim {
         format!(
             "random, {}-{} Hz, lines away from resonances and anti-resonances: smallest \
              coherence (at Hz) / share above {COHERENCE_REQUIRED}: {}",
-            AWAY_BANDS_HZ[0].0,
-            AWAY_BANDS_HZ[0].1,
+            AWAY_BANDS_HZ[0].lo_hz(),
+            AWAY_BANDS_HZ[0].hi_hz(),
             rows.iter()
                 .map(|(c, b)| format!(
                     "{c} {:.3} ({:.1}) / {:.1} %",

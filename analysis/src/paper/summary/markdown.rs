@@ -46,8 +46,8 @@ impl Summary {
                 id.order,
                 id.block_rows,
                 id.lines,
-                id.band_hz.0,
-                id.band_hz.1,
+                id.band_hz.lo_hz(),
+                id.band_hz.hi_hz(),
                 id.order,
                 id.order + 1,
                 id.singular_value_gap,
@@ -134,7 +134,8 @@ impl Summary {
              `excitation_hz`): `-` marks a mode outside the excited band, where the closed/open \
              ratio would be a ratio of noise; the {}–{} Hz ratio is given for the scenarios that \
              excite all of that band.\n",
-            NOMINAL_BAND_HZ.0, NOMINAL_BAND_HZ.1
+            NOMINAL_BAND_HZ.lo_hz(),
+            NOMINAL_BAND_HZ.hi_hz()
         );
         for sc in &self.scenarios {
             let modes: Vec<String> = sc
@@ -157,14 +158,14 @@ impl Summary {
                 sc.fs_hz,
                 sc.frf_nperseg,
                 sc.frf_averages,
-                sc.judged_band_hz.0,
-                sc.judged_band_hz.1
+                sc.judged_band_hz.lo_hz(),
+                sc.judged_band_hz.hi_hz()
             );
             let _ = writeln!(
                 w,
                 "| controller | output RMS | RMS / open | FRF RMS / open (excited band) | FRF RMS / open ({}–{} Hz) | at limit (s) | max applied (V) | max command (V) | {} |",
-                NOMINAL_BAND_HZ.0,
-                NOMINAL_BAND_HZ.1,
+                NOMINAL_BAND_HZ.lo_hz(),
+                NOMINAL_BAND_HZ.hi_hz(),
                 modes.join(" | ")
             );
             let _ = writeln!(w, "|{}", "---|".repeat(8 + modes.len()));
@@ -280,19 +281,16 @@ fn coherence_markdown(w: &mut String, scenarios: &[ScenarioSummary]) {
          lines from any line that is not): share above {COHERENCE_REQUIRED}, smallest (at Hz), \
          median; away lines / lines.\n"
     );
-    let bands: Vec<String> = AWAY_BANDS_HZ
-        .iter()
-        .map(|(a, b)| format!("{a}–{b} Hz"))
-        .collect();
+    let bands: Vec<String> = AWAY_BANDS_HZ.iter().map(|b| b.to_string()).collect();
     let _ = writeln!(w, "| controller | {} |", bands.join(" | "));
     let _ = writeln!(w, "|---|{}", "---|".repeat(bands.len()));
     for c in &random.controllers {
         let cells: Vec<String> = AWAY_BANDS_HZ
             .iter()
-            .map(|&(a, b)| {
+            .map(|b| {
                 c.coherence_away
                     .iter()
-                    .find(|x| (x.start_hz, x.end_hz) == (a, b))
+                    .find(|x| (x.start_hz, x.end_hz) == (b.lo_hz(), b.hi_hz()))
                     .map_or_else(
                         || "-".to_string(),
                         |x| {

@@ -6,22 +6,23 @@ use crate::experiments::{ExperimentContext, ExperimentError, Scenario};
 use crate::paper::outcome::ScenarioOutcome;
 use crate::paper::stages::{Designed, IdentifiedModel};
 use crate::runs::command_channel;
+use avc_ident::band::Band;
 use avc_ident::spectral::FrfEstimate;
 use avc_ident::subspace::fit::to_db;
 use serde::Serialize;
 
 /// The nominal band of the plant model, Hz.
-pub const NOMINAL_BAND_HZ: (f64, f64) = (1.0, 250.0);
+pub const NOMINAL_BAND_HZ: Band = Band::constant(1.0, 250.0);
 /// Amplification bands kept per controller in the summary (the worst ones).
 pub const WORST_BANDS: usize = 5;
 /// The "higher frequencies" of the chirp comparison (paper: "the advantage of the repetitive
 /// MPC to the PID is revealed in the higher frequencies"): from above the first mode's basin to
 /// the end of the nominal band, Hz.
-pub const UPPER_BAND_HZ: (f64, f64) = (40.0, 250.0);
+pub const UPPER_BAND_HZ: Band = Band::constant(40.0, 250.0);
 /// Above the plant model's band: where "the nominal plant model is not valid", Hz.
-pub const BEYOND_MODEL_BAND_HZ: (f64, f64) = (250.0, 800.0);
+pub const BEYOND_MODEL_BAND_HZ: Band = Band::constant(250.0, 800.0);
 /// The band of the paper's coherence subplot (Fig. 13) around the first mode, Hz.
-pub const FIRST_MODE_ZOOM_HZ: (f64, f64) = (14.0, 18.0);
+pub const FIRST_MODE_ZOOM_HZ: Band = Band::constant(14.0, 18.0);
 /// Controller FRF lines below this coherence are not searched for peaks (as in Fig. 14).
 pub const CONTROLLER_PEAK_MIN_COHERENCE: f64 = 0.7;
 /// A second controller FRF peak lies at least this factor away from the first.
@@ -36,6 +37,11 @@ pub fn sig(x: f64) -> f64 {
     } else {
         x
     }
+}
+
+/// [`sig`] of both edges (rounding keeps their order; an open band stays as it is).
+fn sig_band(b: Band) -> Band {
+    Band::new(sig(b.lo_hz()), sig(b.hi_hz())).unwrap_or(b)
 }
 
 /// An identified mode beside the nearest mode of the truth model.
@@ -62,7 +68,7 @@ pub struct IdentSummary {
     pub model: &'static str,
     pub order: usize,
     pub block_rows: usize,
-    pub band_hz: (f64, f64),
+    pub band_hz: Band,
     pub lines: usize,
     /// `sigma_order / sigma_(order+1)`: the gap behind the order choice.
     pub singular_value_gap: f64,
@@ -179,7 +185,7 @@ pub struct ScenarioSummary {
     pub frf_nperseg: usize,
     pub frf_averages: usize,
     /// The band the FRF ratios are judged over: the excitation band within the FRF band, Hz.
-    pub judged_band_hz: (f64, f64),
+    pub judged_band_hz: Band,
     pub controllers: Vec<ControllerSummary>,
 }
 
@@ -235,7 +241,7 @@ pub(super) fn ident_summary(m: &IdentifiedModel, truth: &[TruthMode]) -> IdentSu
         model: m.spec.which,
         order: m.id.order,
         block_rows: m.id.q,
-        band_hz: (sig(f[0]), sig(f[f.len() - 1])),
+        band_hz: m.frf.span().map_or(m.spec.band, sig_band),
         lines: f.len(),
         singular_value_gap: sig(sv[m.id.order - 1] / sv[m.id.order]),
         modes,
@@ -314,10 +320,13 @@ pub(super) fn controller_summary(o: &ScenarioOutcome, r: &RunResult) -> Controll
             .find(|(c, _)| c == name)
             .map(|(_, e)| &e.frf)
     };
-    let (lo, hi) = o.results.judged_band_hz;
-    let ratio_over = |band: (f64, f64)| match (frf("open"), frf(&r.controller)) {
-        (Some(open), Some(closed)) if r.controller != "open" && lo <= band.0 && hi >= band.1 => {
-            band_rms_ratio(open, closed, &m.output, &m.disturbance, band.0, band.1)
+    let judged = o.results.judged_band_hz;
+    // over `band` when the judged band holds all of it
+    let ratio_over = |band: Band| match (frf("open"), frf(&r.controller)) {
+        (Some(open), Some(closed))
+            if r.controller != "open" && judged.intersection(band) == Some(band) =>
+        {
+            band_rms_ratio(open, closed, &m.output, &m.disturbance, band)
                 .ok()
                 .map(sig)
         }
@@ -395,10 +404,10 @@ pub(super) fn controller_summary(o: &ScenarioOutcome, r: &RunResult) -> Controll
 }
 
 /// Smallest and median coherence (first pair) of `est` over the lines in `band` (rounded).
-pub(super) fn coherence_in(est: &FrfEstimate, band: (f64, f64)) -> Option<[f64; 2]> {
+pub(super) fn coherence_in(est: &FrfEstimate, band: Band) -> Option<[f64; 2]> {
     let f = est.frf.freqs_hz();
     let mut c: Vec<f64> = (0..f.len())
-        .filter(|&k| f[k] >= band.0 && f[k] <= band.1)
+        .filter(|&k| band.contains(f[k]))
         .map(|k| est.multiple_coherence[0][k])
         .filter(|v| v.is_finite())
         .collect();
@@ -408,12 +417,11 @@ pub(super) fn coherence_in(est: &FrfEstimate, band: (f64, f64)) -> Option<[f64; 
 
 /// The two largest peaks of a controller FRF within `band` (field docs of
 /// [`ControllerSummary::controller_peaks_hz`]), rounded, by decreasing height.
-pub(super) fn controller_peaks(est: &FrfEstimate, band: (f64, f64)) -> Vec<f64> {
+pub(super) fn controller_peaks(est: &FrfEstimate, band: Band) -> Vec<f64> {
     let f = est.frf.freqs_hz();
     let lines: Vec<(f64, f64)> = (0..f.len())
         .filter(|&k| {
-            f[k] >= band.0
-                && f[k] <= band.1
+            band.contains(f[k])
                 && est
                     .multiple_coherence
                     .iter()
@@ -469,7 +477,7 @@ pub(super) fn scenario_summary(o: &ScenarioOutcome) -> ScenarioSummary {
         duration_s: sig(len as f64 / r.fs_hz),
         frf_nperseg: r.nperseg,
         frf_averages: r.averages,
-        judged_band_hz: (sig(r.judged_band_hz.0), sig(r.judged_band_hz.1)),
+        judged_band_hz: sig_band(r.judged_band_hz),
         controllers: r
             .runs
             .iter()
