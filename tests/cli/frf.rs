@@ -282,3 +282,102 @@ fn lpm_with_too_few_lines_exits_2() {
         "degrees of freedom",
     );
 }
+
+/// A bad band is refused where it enters, before any file is read (the input does not exist),
+/// with one line naming the argument and the problem: `--fmin/--fmax` of `frf`, `identify`,
+/// `impact` and `predict`, `tune --judged`, `rig measure --band`.
+fn with<'a>(base: &[&'a str], extra: &[&'a str]) -> Vec<&'a str> {
+    [base, extra].concat()
+}
+
+#[test]
+fn bad_bands_are_refused_at_the_command_line() {
+    let missing = "no_such_input.csv";
+    let reversed = "--fmin/--fmax: band 300:100 Hz: the lower edge is above the upper one";
+    let refused = |args: &[&str], needle: &str| assert_refused(&avc(args), &[needle]);
+    let frf = [
+        "frf",
+        "--input",
+        missing,
+        "--excitation",
+        "u",
+        "--response",
+        "y",
+        "-o",
+        "x.csv",
+    ];
+    refused(&with(&frf, &["--fmin", "300", "--fmax", "100"]), reversed);
+    refused(
+        &with(&frf, &["--fmax", "NaN"]),
+        "the edges must be finite numbers",
+    );
+    refused(
+        &with(&frf, &["--fmax", "inf"]),
+        "the edges must be finite numbers",
+    );
+    refused(
+        &with(&frf, &["--fmin=-1"]),
+        "the lower edge must be >= 0 Hz",
+    );
+    let identify = ["identify", "--frf", missing, "--order", "4", "-o", "m.json"];
+    refused(
+        &with(&identify, &["--fmin", "300", "--fmax", "100"]),
+        reversed,
+    );
+    let impact = [
+        "impact",
+        "--input",
+        missing,
+        "--excitation",
+        "f",
+        "--response",
+        "y",
+    ];
+    refused(
+        &with(
+            &impact,
+            &[
+                "--record-samples",
+                "64",
+                "--fmin",
+                "300",
+                "--fmax",
+                "100",
+                "-o",
+                "x.csv",
+            ],
+        ),
+        reversed,
+    );
+    let predict = ["predict", "--design", missing, "--frf", missing, "-o", "p"];
+    refused(
+        &with(&predict, &["--fmin", "300", "--fmax", "100"]),
+        reversed,
+    );
+    refused(
+        &[
+            "tune",
+            "--plant-frf",
+            missing,
+            "--disturbance-frf",
+            missing,
+            "--judged",
+            "800:5",
+            "-o",
+            "t.json",
+        ],
+        "--judged: band 800:5 Hz: the lower edge is above the upper one",
+    );
+    refused(
+        &[
+            "rig", "measure", "--path", "plant", "--band", "0:nan", "-o", "x.csv",
+        ],
+        "--band: band 0:NaN Hz: the edges must be finite numbers",
+    );
+    refused(
+        &[
+            "rig", "measure", "--path", "plant", "--band", "800", "-o", "x.csv",
+        ],
+        "--band: band `800`: expected LO:HI in Hz",
+    );
+}
