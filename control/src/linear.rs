@@ -21,8 +21,10 @@
 //! `[X_hat(k|k-1); u(k-1); ...; u(k-n_w)]`.
 //!
 //! **PID** ([`LinearController::pid`]): per channel, unsaturated,
-//! `u_i = -(Kp + Ki Ts / (1 - z^-1) + Kd (1 - a)/Ts (1 - z^-1) / (1 - a z^-1)) y_j`,
-//! `a = Tf / (Tf + Ts)`, states `[s(k-1), D(k-1), y_j(k-1)]` per channel ([`crate::pid`]).
+//! `u_i = -(Kp + Ki Ts / (1 - z^-1) + Kd (1 - a)/Ts (1 - z^-1) / (1 - a z^-1)) F_i(z) y_j`,
+//! `a = Tf / (Tf + Ts)`, `F_i` the channel's roll-off (the Tustin Butterworth of
+//! [`crate::pid::Rolloff`], 1 without one); state `[z1, z2]` of each roll-off, then
+//! `[s(k-1), D(k-1), e_i(k-1)]` per channel ([`crate::pid`]).
 //!
 //! **LQG** ([`LinearController::lqg`]): `x_hat(k+1) = A x_hat + B u + Kp (y - C x_hat)` with
 //! `u = -K x_hat(k|k-1)` (predicted) or `u = -K (x_hat + F (y - C x_hat))` (current,
@@ -34,7 +36,8 @@
 
 use crate::design::RepetitiveDesign;
 use crate::lqg::{EstimateForm, LqgDesign};
-use crate::pid::{Pid, PidError, PidSettings};
+use crate::pid::{Pid, PidError, PidSettings, Rolloff};
+use avc_ident::connect::{series, ConnectError};
 use avc_ident::lti::{Domain, LtiError, StateSpace};
 use avc_ident::pole_residue::PoleResidue;
 use faer::Mat;
@@ -50,6 +53,9 @@ pub enum LinearError {
     /// The PID settings are invalid.
     #[error("{0}")]
     Pid(#[from] PidError),
+    /// The series connection of a controller's parts failed.
+    #[error("linear controller: {0}")]
+    Connect(#[from] ConnectError),
     /// The channel names do not match the controller's size.
     #[error("linear controller: {what}: expected {expected} names, found {found}")]
     Names {
@@ -92,7 +98,9 @@ impl LinearController {
     }
 
     /// The unsaturated PID of `settings`, reading the outputs `outputs` (as many as
-    /// `settings.noutputs`) and commanding `actuators` (one per channel).
+    /// `settings.noutputs`) and commanding `actuators` (one per channel): the bank of the
+    /// channels' roll-offs (`p` measured outputs -> `m` filtered signals) in series with the
+    /// bank of their PID laws (channel `i` on filtered signal `i`).
     pub fn pid(
         settings: &PidSettings,
         outputs: &[String],
@@ -103,38 +111,42 @@ impl LinearController {
         names("outputs", outputs, p)?;
         names("actuators", actuators, m)?;
         let ts = settings.ts;
+        let filtered: Vec<String> = (0..m)
+            .map(|i| format!("{}_filtered", actuators[i]))
+            .collect();
+        let rolloffs = rolloff_bank(settings, outputs, &filtered)?;
         let n = 3 * m;
         let mut a = Mat::<f64>::zeros(n, n);
-        let mut b = Mat::<f64>::zeros(n, p);
+        let mut b = Mat::<f64>::zeros(n, m);
         let mut c = Mat::<f64>::zeros(m, n);
-        let mut dm = Mat::<f64>::zeros(m, p);
+        let mut dm = Mat::<f64>::zeros(m, m);
         for (i, ch) in settings.channels.iter().enumerate() {
             let alpha = ch.derivative_filter / (ch.derivative_filter + ts);
             let g = (1.0 - alpha) / ts;
             let (s, dd, e) = (3 * i, 3 * i + 1, 3 * i + 2);
-            // s(k) = s(k-1) + Ki Ts y, D(k) = a D(k-1) + g (y - y(k-1)), y(k-1) <- y
+            // s(k) = s(k-1) + Ki Ts e, D(k) = a D(k-1) + g (e - e(k-1)), e(k-1) <- e
             a[(s, s)] = 1.0;
             a[(dd, dd)] = alpha;
             a[(dd, e)] = -g;
-            b[(s, ch.output)] = ch.ki * ts;
-            b[(dd, ch.output)] = g;
-            b[(e, ch.output)] = 1.0;
-            // u = -(Kp y + s(k) + Kd D(k))
+            b[(s, i)] = ch.ki * ts;
+            b[(dd, i)] = g;
+            b[(e, i)] = 1.0;
+            // u = -(Kp e + s(k) + Kd D(k))
             c[(i, s)] = -1.0;
             c[(i, dd)] = -ch.kd * alpha;
             c[(i, e)] = ch.kd * g;
-            dm[(i, ch.output)] = -(ch.kp + ch.ki * ts + ch.kd * g);
+            dm[(i, i)] = -(ch.kp + ch.ki * ts + ch.kd * g);
         }
-        let sys = StateSpace::new(
+        let laws = StateSpace::new(
             Domain::Discrete { ts },
             a,
             b,
             c,
             dm,
-            outputs.to_vec(),
+            filtered,
             actuators.to_vec(),
         )?;
-        Self::with_filter(sys, vec![1.0], &[])
+        Self::with_filter(series(&rolloffs, &laws)?, vec![1.0], &[])
     }
 
     /// The unclipped LQG of `design` on `plant` (discrete, `D = 0`, the model it was designed
@@ -262,6 +274,53 @@ impl LinearController {
             })
             .collect()
     }
+}
+
+/// The channels' roll-offs as one model from the measured outputs to one filtered signal per
+/// channel ([`crate::pid::Rolloff::realisation`]; a channel without one passes its output).
+fn rolloff_bank(
+    settings: &PidSettings,
+    outputs: &[String],
+    filtered: &[String],
+) -> Result<StateSpace, LtiError> {
+    let ts = settings.ts;
+    let filters: Vec<Option<Rolloff>> = settings
+        .channels
+        .iter()
+        .map(|c| c.rolloff_hz.map(|f| Rolloff::butterworth(f, ts)))
+        .collect();
+    let n = 2 * filters.iter().flatten().count();
+    let (p, m) = (settings.noutputs, settings.channels.len());
+    let mut a = Mat::<f64>::zeros(n, n);
+    let mut b = Mat::<f64>::zeros(n, p);
+    let mut c = Mat::<f64>::zeros(m, n);
+    let mut d = Mat::<f64>::zeros(m, p);
+    let mut at = 0;
+    for (i, (ch, f)) in settings.channels.iter().zip(&filters).enumerate() {
+        let Some(f) = f else {
+            d[(i, ch.output)] = 1.0;
+            continue;
+        };
+        let (fa, fb, fc, fd) = f.realisation();
+        for r in 0..2 {
+            for col in 0..2 {
+                a[(at + r, at + col)] = fa[r][col];
+            }
+            b[(at + r, ch.output)] = fb[r];
+            c[(i, at + r)] = fc[r];
+        }
+        d[(i, ch.output)] = fd;
+        at += 2;
+    }
+    StateSpace::new(
+        Domain::Discrete { ts },
+        a,
+        b,
+        c,
+        d,
+        outputs.to_vec(),
+        filtered.to_vec(),
+    )
 }
 
 fn names(what: &'static str, list: &[String], expected: usize) -> Result<(), LinearError> {
@@ -517,7 +576,8 @@ mod tests {
         assert_eq!(k.poles().len(), k.state_space().nstates());
     }
 
-    /// PID and LQG realisations step like the online controllers (far from their limits).
+    /// PID and LQG realisations step like the online controllers (far from their limits); the
+    /// PID with a roll-off on one channel and none on the other.
     #[test]
     fn pid_and_lqg_realisations_step_like_the_controllers() {
         let ys = measurements(2000, 1, 1e-4);
@@ -532,6 +592,7 @@ mod tests {
                     ki: -380.0,
                     kd: -0.05,
                     derivative_filter: 2e-4,
+                    rolloff_hz: Some(150.0),
                     u_max: f64::INFINITY,
                 },
                 PidChannel {
@@ -540,6 +601,7 @@ mod tests {
                     ki: 88.0,
                     kd: -0.04,
                     derivative_filter: 0.0,
+                    rolloff_hz: None,
                     u_max: f64::INFINITY,
                 },
             ],

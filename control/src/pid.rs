@@ -1,7 +1,9 @@
-//! Per-channel discrete PID baseline with derivative filter and anti-windup (issue 7).
+//! Per-channel discrete PID baseline with a roll-off filter, derivative filter and anti-windup
+//! (issues 7 and 17).
 //!
-//! Each actuator channel `i` reads one measured output `e = y[output_i]` (regulation to zero)
-//! and commands, with `w` the unsaturated controller output,
+//! Each actuator channel `i` reads one measured output `y = y[output_i]` (regulation to zero),
+//! passes it through its optional **roll-off** `e = F(q) y` and commands, with `w` the
+//! unsaturated controller output,
 //!
 //! ```text
 //! s(k)  = s(k-1) + Ki Ts e(k)                                  (rectangular integral, incl. e(k))
@@ -10,9 +12,27 @@
 //! ```
 //!
 //! `D` is the backward difference passed through the first-order low-pass `1 / (Tf s + 1)`
-//! (backward Euler); `Tf = 0` gives the raw difference, so with `Tf = 0` and no saturation the
-//! law is exactly the reference's `u_i = -(Kp y + Ki sum(y) Ts + Kd dy/Ts)` (REFERENCE.md
-//! section 7). `e(-1) = 0`, `s(-1) = 0`, `D(-1) = 0`.
+//! (backward Euler); `Tf = 0` gives the raw difference, so with `Tf = 0`, no roll-off and no
+//! saturation the law is exactly the reference's `u_i = -(Kp y + Ki sum(y) Ts + Kd dy/Ts)`
+//! (REFERENCE.md section 7). `e(-1) = 0`, `s(-1) = 0`, `D(-1) = 0`.
+//!
+//! **Roll-off** ([`Rolloff`]): the measurement filter of a commissioned PID, which keeps the
+//! loop gain off the unmodelled modes above the band it controls (the second-order filter
+//! `1 / (1 + s Tf + (s Tf)^2 / 2)` of the measured signal in Astrom and Hagglund, *Advanced PID
+//! Control*, 2006). Here the second-order Butterworth low-pass at the cut-off
+//! `f_c`, `F(s) = w_c^2 / (s^2 + sqrt(2) w_c s + w_c^2)`, `w_c = 2 pi f_c` (Astrom and
+//! Hagglund's form with `Tf = sqrt(2) / w_c`), discretised by the bilinear (Tustin) transform
+//! prewarped at `f_c` (`s = (w_c / k) (1 - z^-1) / (1 + z^-1)`, `k = tan(w_c Ts / 2)`, so that
+//! `|F| = 1/sqrt(2)` exactly at `f_c` and `F(1) = 1`):
+//!
+//! ```text
+//! F(z) = b0 (1 + 2 z^-1 + z^-2) / (1 + a1 z^-1 + a2 z^-2),   a0 = 1 + sqrt(2) k + k^2,
+//! b0 = k^2 / a0,   a1 = 2 (k^2 - 1) / a0,   a2 = (1 - sqrt(2) k + k^2) / a0
+//! ```
+//!
+//! run in the transposed direct form II (`e = b0 y + z1`, `z1 <- b1 y - a1 e + z2`,
+//! `z2 <- b2 y - a2 e`, zero initial state). The filter sits before the whole PID, so the
+//! integral, the difference and the anti-windup all act on the filtered signal `e`.
 //!
 //! Anti-windup ([`AntiWindup`]), with `w_sat = -u_i` the output actually delivered:
 //! - `Clamping` (conditional integration): when the command saturates and this sample's
@@ -23,10 +43,11 @@
 //!   back towards the value that just reaches the limit, with time constant `Tt`.
 //!
 //! Every sample goes through the measurement check ([`crate::measurement`]; no innovation
-//! test: the PID has no model): through a rejected sample the integral, the derivative state
-//! and the command hold, the command multiplied by the check's gain (it ramps to 0 through a
-//! long gap); the first accepted sample after a gap restarts the difference `e(k) - e(k-1)`
-//! from itself, so the re-entry has no derivative kick.
+//! test: the PID has no model): through a rejected sample the roll-off, the integral, the
+//! derivative state and the command hold, the command multiplied by the check's gain (it ramps
+//! to 0 through a long gap); the first accepted sample after a gap restarts the roll-off at its
+//! steady state for that sample (`e = y`) and the difference `e(k) - e(k-1)` from it, so the
+//! re-entry has neither a filter transient nor a derivative kick.
 
 use crate::controller::{Controller, Telemetry};
 use crate::measurement::{MeasurementCheck, MeasurementCheckError, MeasurementGuard};
@@ -76,8 +97,62 @@ pub struct PidChannel {
     pub kd: f64,
     /// Derivative filter time constant `Tf` in seconds (0: no filter).
     pub derivative_filter: f64,
+    /// Cut-off of the roll-off on the measurement, Hz (`None`: no roll-off); finite, > 0 and
+    /// below the Nyquist frequency `1 / (2 Ts)`.
+    pub rolloff_hz: Option<f64>,
     /// Saturation limit `|u| <= u_max` in volts (`f64::INFINITY`: none).
     pub u_max: f64,
+}
+
+/// The discrete roll-off of one channel (module documentation): the coefficients of
+/// `F(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)`, Tustin prewarped at the cut-off.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rolloff {
+    /// `[b0, b1, b2]`.
+    pub b: [f64; 3],
+    /// `[a1, a2]`.
+    pub a: [f64; 2],
+}
+
+impl Rolloff {
+    /// The second-order Butterworth low-pass at `cutoff_hz`, sampled at `ts` (no check: the
+    /// settings are validated by [`Pid::new`]).
+    pub fn butterworth(cutoff_hz: f64, ts: f64) -> Self {
+        let k = (std::f64::consts::PI * cutoff_hz * ts).tan();
+        let r2k = std::f64::consts::SQRT_2 * k;
+        let a0 = 1.0 + r2k + k * k;
+        let b0 = k * k / a0;
+        Rolloff {
+            b: [b0, 2.0 * b0, b0],
+            a: [2.0 * (k * k - 1.0) / a0, (1.0 - r2k + k * k) / a0],
+        }
+    }
+
+    /// One sample `y` through the filter with state `z` (transposed direct form II).
+    fn step(&self, z: &mut [f64; 2], y: f64) -> f64 {
+        let e = self.b[0] * y + z[0];
+        z[0] = self.b[1] * y - self.a[0] * e + z[1];
+        z[1] = self.b[2] * y - self.a[1] * e;
+        e
+    }
+
+    /// The state `z` at which a constant input `y` passes unchanged (`F(1) = 1`).
+    fn settle(&self, z: &mut [f64; 2], y: f64) {
+        z[1] = (self.b[2] - self.a[1]) * y;
+        z[0] = (self.b[1] - self.a[0]) * y + z[1];
+    }
+
+    /// The transposed direct form II as a state space `(A, B, C, D)`, state `[z1, z2]`:
+    /// `A = [[-a1, 1], [-a2, 0]]`, `B = [b1 - a1 b0; b2 - a2 b0]`, `C = [1, 0]`, `D = b0`.
+    pub fn realisation(&self) -> ([[f64; 2]; 2], [f64; 2], [f64; 2], f64) {
+        let ([b0, b1, b2], [a1, a2]) = (self.b, self.a);
+        (
+            [[-a1, 1.0], [-a2, 0.0]],
+            [b1 - a1 * b0, b2 - a2 * b0],
+            [1.0, 0.0],
+            b0,
+        )
+    }
 }
 
 /// Integrator anti-windup scheme (see the module documentation).
@@ -118,6 +193,7 @@ impl PidSettings {
             ki,
             kd,
             derivative_filter: 0.0,
+            rolloff_hz: None,
             u_max: 200.0,
         };
         Self {
@@ -136,6 +212,8 @@ impl PidSettings {
 /// Per-channel state.
 #[derive(Clone, Copy, Debug, Default)]
 struct ChannelState {
+    /// The roll-off's state `[z1, z2]` (unused without a roll-off).
+    filter: [f64; 2],
     integral: f64,
     derivative: f64,
     previous: f64,
@@ -147,6 +225,8 @@ struct ChannelState {
 #[derive(Clone, Debug)]
 pub struct Pid {
     settings: PidSettings,
+    /// Each channel's discrete roll-off, computed once.
+    rolloffs: Vec<Option<Rolloff>>,
     state: Vec<ChannelState>,
     guard: MeasurementGuard,
 }
@@ -194,12 +274,27 @@ impl Pid {
             if c.u_max.is_nan() || c.u_max <= 0.0 {
                 return Err(bad("u_max", "must be > 0", c.u_max));
             }
+            if let Some(f) = c.rolloff_hz {
+                if !(f.is_finite() && f > 0.0 && f < 0.5 / settings.ts) {
+                    return Err(bad(
+                        "rolloff_hz",
+                        "must be finite, > 0 and below the Nyquist frequency",
+                        f,
+                    ));
+                }
+            }
         }
+        let rolloffs = settings
+            .channels
+            .iter()
+            .map(|c| c.rolloff_hz.map(|f| Rolloff::butterworth(f, settings.ts)))
+            .collect();
         let state = vec![ChannelState::default(); settings.channels.len()];
         let guard =
             MeasurementGuard::new(&settings.measurement, settings.ts, settings.noutputs, None)?;
         Ok(Self {
             settings,
+            rolloffs,
             state,
             guard,
         })
@@ -234,10 +329,11 @@ impl Controller for Pid {
         let after_gap = self.guard.gap() > 0;
         let accepted = self.guard.screen(y);
         let gain = self.guard.conclude(accepted);
-        for ((c, s), ui) in self
+        for (((c, f), s), ui) in self
             .settings
             .channels
             .iter()
+            .zip(&self.rolloffs)
             .zip(self.state.iter_mut())
             .zip(u.iter_mut())
         {
@@ -245,7 +341,13 @@ impl Controller for Pid {
                 *ui = gain * s.command;
                 continue;
             }
-            let e = y[c.output];
+            let raw = y[c.output];
+            if after_gap {
+                if let Some(f) = f {
+                    f.settle(&mut s.filter, raw);
+                }
+            }
+            let e = f.map_or(raw, |f| f.step(&mut s.filter, raw));
             if after_gap {
                 s.previous = e;
             }
@@ -290,6 +392,7 @@ mod tests {
                 ki,
                 kd: 0.0,
                 derivative_filter: 0.0,
+                rolloff_hz: None,
                 u_max: 1.0,
             }],
             anti_windup,
@@ -370,6 +473,7 @@ mod tests {
                 ki: 0.0,
                 kd: 1.0,
                 derivative_filter: 0.04,
+                rolloff_hz: None,
                 u_max: f64::INFINITY,
             }],
             anti_windup: AntiWindup::Clamping,
@@ -383,6 +487,65 @@ mod tests {
             let expected = 1.0 - 0.8f64.powi(k);
             assert!((-u[0] - expected).abs() < 1e-12, "k = {k}");
         }
+    }
+
+    /// A proportional-only channel behind a roll-off at 100 Hz, sampled at 2 kHz.
+    fn rolled_off(measurement: MeasurementCheck) -> Pid {
+        Pid::new(PidSettings {
+            ts: 5e-4,
+            noutputs: 1,
+            channels: vec![PidChannel {
+                output: 0,
+                kp: 1.0,
+                ki: 0.0,
+                kd: 0.0,
+                derivative_filter: 0.0,
+                rolloff_hz: Some(100.0),
+                u_max: f64::INFINITY,
+            }],
+            anti_windup: AntiWindup::Clamping,
+            measurement,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn rolloff_is_the_prewarped_butterworth() {
+        let (fc, ts) = (100.0, 5e-4);
+        let f = Rolloff::butterworth(fc, ts);
+        let at = |hz: f64| {
+            let zi = num_complex::Complex64::from_polar(1.0, -2.0 * std::f64::consts::PI * hz * ts);
+            (f.b[0] + f.b[1] * zi + f.b[2] * zi * zi) / (1.0 + f.a[0] * zi + f.a[1] * zi * zi)
+        };
+        assert!((at(0.0).norm() - 1.0).abs() < 1e-12);
+        assert!((at(fc).norm() - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12);
+        // -40 dB per decade above the cut-off; the Tustin zero at Nyquist
+        assert!(at(1000.0).norm() < 1e-12 && at(416.0).norm() < 0.06);
+        // a constant passes unchanged (the measurement is bit-identical: frozen test off)
+        let mut pid = rolled_off(MeasurementCheck::off());
+        let mut u = [0.0];
+        for _ in 0..400 {
+            pid.step(&[2.0], &mut u);
+        }
+        assert!((u[0] + 2.0).abs() < 1e-9, "u = {}", u[0]);
+    }
+
+    #[test]
+    fn rolloff_restarts_at_the_sample_after_a_gap() {
+        let mut pid = rolled_off(MeasurementCheck::default());
+        let mut u = [0.0];
+        for k in 0..200 {
+            pid.step(&[(0.3 * k as f64).sin()], &mut u);
+        }
+        for _ in 0..10 {
+            pid.step(&[f64::NAN], &mut u);
+            assert!(u[0].is_finite());
+        }
+        // the first sample after the gap passes the filter unchanged, then it filters again
+        pid.step(&[0.5], &mut u);
+        assert!((u[0] + 0.5).abs() < 1e-12, "u = {}", u[0]);
+        pid.step(&[0.7], &mut u);
+        assert!((u[0] + 0.5).abs() > 1e-6 && (u[0] + 0.7).abs() > 1e-6);
     }
 
     #[test]
@@ -399,6 +562,17 @@ mod tests {
             Pid::new(s).unwrap_err(),
             PidError::Parameter { field: "kd", .. }
         ));
+        for f in [0.0, 1000.0, f64::INFINITY] {
+            let mut s = PidSettings::reference_default();
+            s.channels[0].rolloff_hz = Some(f);
+            assert!(matches!(
+                Pid::new(s).unwrap_err(),
+                PidError::Parameter {
+                    field: "rolloff_hz",
+                    ..
+                }
+            ));
+        }
         let mut s = PidSettings::reference_default();
         s.anti_windup = AntiWindup::BackCalculation { tracking_time: 0.0 };
         assert_eq!(Pid::new(s).unwrap_err(), PidError::TrackingTime(0.0));

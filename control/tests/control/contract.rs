@@ -45,6 +45,14 @@ pub fn all_controllers() -> Vec<(String, Box<dyn Controller>)> {
         "PID".into(),
         Box::new(Pid::new(PidSettings::reference_default()).unwrap()),
     ));
+    let mut rolled_off = PidSettings::reference_default();
+    for c in &mut rolled_off.channels {
+        c.rolloff_hz = Some(150.0);
+    }
+    controllers.push((
+        "PID with roll-off".into(),
+        Box::new(Pid::new(rolled_off).unwrap()),
+    ));
     let d = full_design(&DesignConfig::default());
     for form in [EstimateForm::Current, EstimateForm::Predicted] {
         let (m, p, r) = (

@@ -59,16 +59,25 @@ fn online_calls_do_not_allocate() {
         assert_eq!(n, 0, "LQG {form:?} step allocated {n} times");
     }
 
-    // PID.
-    let mut pid = Pid::new(PidSettings::reference_default()).unwrap();
-    let mut u = [0.0; 2];
-    let n = allocations_in(|| {
-        for k in 0..500 {
-            pid.step(&[signal(k) * 1e3], &mut u);
+    // PID, without and with the roll-off.
+    for rolloff_hz in [None, Some(150.0)] {
+        let mut settings = PidSettings::reference_default();
+        for c in &mut settings.channels {
+            c.rolloff_hz = rolloff_hz;
         }
-        pid.reset();
-    });
-    assert_eq!(n, 0, "PID step allocated {n} times");
+        let mut pid = Pid::new(settings).unwrap();
+        let mut u = [0.0; 2];
+        let n = allocations_in(|| {
+            for k in 0..500 {
+                pid.step(&[signal(k) * 1e3], &mut u);
+            }
+            pid.reset();
+        });
+        assert_eq!(
+            n, 0,
+            "PID (roll-off {rolloff_hz:?}) step allocated {n} times"
+        );
+    }
 
     // Kalman observer with the time-varying schedule of eq. (8) on the 8-state design.
     let aug = paper_augmented(&reference, "osc103.86");
