@@ -101,12 +101,14 @@ pub fn run(a: Args) -> CmdResult {
         let t = ctx.pid()?;
         for (i, c) in t.settings.channels.iter().enumerate() {
             println!(
-                "pid {}: Kp {:.6e}, Ki {:.6e}, Kd {:.6e} (Tf {:.3e} s)",
+                "pid {}: Kp {:.6e}, Ki {:.6e}, Kd {:.6e} (Tf {:.3e} s, roll-off {})",
                 design.plant.sys.inputs()[i],
                 c.kp,
                 c.ki,
                 c.kd,
-                c.derivative_filter
+                c.derivative_filter,
+                c.rolloff_hz
+                    .map_or("none".to_string(), |f| format!("{f} Hz"))
             );
         }
         if let Some(r) = t.cost_ratio {

@@ -85,7 +85,7 @@ impl ExperimentContext {
             return Ok(t);
         }
         let t = match &self.baselines.pid {
-            Some(s) => PidTuning::fixed(s.clone()),
+            Some(s) => PidTuning::fixed_gains(s.clone()),
             None => tune_pid(&self.bench)?,
         };
         Ok(self.pid.get_or_init(|| t))

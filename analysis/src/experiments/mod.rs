@@ -14,7 +14,7 @@
 
 pub mod bench;
 pub mod context;
-mod error;
+pub(crate) mod error;
 pub mod scenario;
 pub mod tuning;
 

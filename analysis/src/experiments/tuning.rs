@@ -1,15 +1,32 @@
 //! How the baselines are tuned: reproducible, deterministic procedures, seconds in release.
 //!
-//! **PID** ([`tune_pid`], paper Remark 3: "tune the PID to its best first"). Per actuator channel
-//! `u_i = -(Kp_i y + Ki_i int y + Kd_i D y)` on the measured output (`control::pid`, derivative
-//! filter `Tf` = [`PID_DERIVATIVE_FILTER_S`], clamping anti-windup, limit = the amplifier's in
-//! design units). The six gains minimise the output RMS of the *pulse test on the design model*
-//! (the first period of the pulse scenario, 5.5 s, noise-free, with the limit), subject to a
-//! strictly stable linear loop (spectral radius of plant + PID < 1 - [`PID_STABILITY_MARGIN`]).
+//! **PID** ([`tune_pid`], paper Remark 3: "tune the PID to its best first"; the paper tunes
+//! "each of the input channels separately"). Per actuator channel
+//! `u_i = -(Kp_i e + Ki_i int e + Kd_i D e)`, `e = F(q) y` the measured output behind the
+//! roll-off `F` (`control::pid`: second-order Butterworth at [`PID_ROLLOFF_HZ`], Tustin
+//! prewarped; derivative filter `Tf` = [`PID_DERIVATIVE_FILTER_S`], clamping anti-windup, limit
+//! = the amplifier's in design units). The six gains minimise the output RMS of the *pulse test
+//! on the rig* (the bench's truth loop: the first period of the pulse scenario, 5.5 s, with the
+//! limit), subject to the two limits a commissioned PID meets on the rig ([`pid_loop`], the
+//! loop of `avc predict --rig`: truth ZOH, delays, command scale):
+//! - a stable loop with a margin: spectral radius `<= 1 - ` [`PID_STABILITY_MARGIN`] (the
+//!   integrators' equilibrium at `z = 1` left out, [`PidLoop::radius`]), so every transient
+//!   decays within a second and a run settles;
+//! - no spillover: `|T| / |G_d| <= ` [`PID_MAX_AMPLIFICATION_DB`] at every line (a modulus
+//!   margin of 0.5), at the unmodelled modes above the band (416, 688 Hz on the default rig)
+//!   as anywhere.
+//!
+//! A gain set outside a limit is never simulated: it costs more than any admissible one, the
+//! more the further outside (`PidLoop::violation`), so the search first moves into the limits
+//! (from the open loop, which may itself decay too slowly) and then minimises the RMS; no
+//! admissible set found is a named error. The roll-off's cut-off is
+//! a commissioning choice, not searched: above the band the pulse test excites (modes 1 and 2
+//! of the default rig, 16 and 77 Hz) and well below the first unmodelled mode (416 Hz, where it
+//! attenuates 18 dB); `analysis/examples/pid_rolloff.rs` compares cut-offs and no roll-off.
 //! Search: a compass (coordinate pattern) search from no control, steps initially half the gain
-//! scales `Kp0 = u_max / max|y_open|`, `Ki0 = Kp0 w_1`, `Kd0 = Kp0 / w_1` (`w_1` the design
-//! plant's first mode); each sweep tries `+-step` on every gain in order and keeps any
-//! improvement; a sweep without one halves the steps; it stops after [`PID_HALVINGS`] halvings.
+//! scales `Kp0 = u_max / max|y_open|`, `Ki0 = Kp0 w_1`, `Kd0 = Kp0 / w_1` (`w_1` the truth's
+//! first mode); each sweep tries `+-step` on every gain in order and keeps any improvement; a
+//! sweep without one halves the steps; it stops after [`PID_HALVINGS`] halvings.
 //!
 //! **LQG** ([`tune_lqg`], paper Figs 15–16: "LQG tuned so that both spend the same time in
 //! saturation"). `control::lqg` on the design model with `Qy = q I`, `R = I`, the design's
@@ -23,16 +40,32 @@ use super::bench::Bench;
 use super::error::ExperimentError;
 use super::scenario::Scenario;
 use crate::evaluate::saturation;
+use crate::predict::truth::truth_closed_loop;
 use crate::sim::{Role, Run};
+use avc_control::linear::LinearController;
 use avc_control::pid::{AntiWindup, Pid, PidChannel, PidSettings};
 use avc_control::riccati::eigenvalues_by_modulus;
-use avc_ident::lti::StateSpace;
-use faer::Mat;
 
 /// Time constant of the PID's derivative filter, s (a first-order low-pass at 500 Hz).
 pub const PID_DERIVATIVE_FILTER_S: f64 = 1.0 / (2.0 * std::f64::consts::PI * 500.0);
-/// Required stability margin of the linear PID loop (spectral radius < 1 - margin).
-pub const PID_STABILITY_MARGIN: f64 = 1e-6;
+/// Cut-off of the PID's roll-off on the measurement, Hz (`control::pid::Rolloff`).
+pub const PID_ROLLOFF_HZ: f64 = 150.0;
+/// Required stability margin of the PID's loop on the truth: radius `<= 1 - margin`
+/// ([`PidLoop::radius`]; 5e-4 is a decay time of at most 1 s at 2 kHz).
+pub const PID_STABILITY_MARGIN: f64 = 5e-4;
+/// Largest amplification `|T| / |G_d|` the PID's loop may cause at any line, dB (6 dB: the
+/// sensitivity peak `|S| <= 2` of a modulus margin of 0.5).
+pub const PID_MAX_AMPLIFICATION_DB: f64 = 6.0;
+/// Spacing of the lines of the PID's spillover check, Hz ([`pid_loop`] adds the lightly damped
+/// closed-loop modes' own frequencies).
+pub const PID_CHECK_STEP_HZ: f64 = 0.5;
+/// The cost of gains outside the loop limits: this plus their [`PidLoop::violation`], above any
+/// pulse-test RMS ratio of admissible gains, so that the search moves from inadmissible gains
+/// (the open loop itself, when its slowest mode decays slower than the margin) towards the
+/// limits before it minimises the RMS.
+const INADMISSIBLE: f64 = 1e6;
+/// Eigenvalues this close to `z = 1` are the integrators' equilibrium ([`PidLoop::radius`]).
+pub const INTEGRATOR_TOL: f64 = 1e-6;
 /// Step halvings of the PID pattern search.
 pub const PID_HALVINGS: usize = 10;
 /// Bisection steps of the LQG weight search.
@@ -47,18 +80,22 @@ pub const PID_TEST_S: f64 = 5.5;
 pub struct PidTuning {
     /// The gains in use (design units).
     pub settings: PidSettings,
-    /// Output RMS of the pulse test on the design model over the open loop's (`None`: fixed).
+    /// Output RMS of the pulse test on the rig over the open loop's (`None`: fixed).
     pub cost_ratio: Option<f64>,
     /// Pulse tests simulated by the search.
     pub evaluations: usize,
+    /// The tuned loop on the truth (`None`: fixed gains, not checked).
+    pub truth: Option<PidLoop>,
 }
 
 impl PidTuning {
-    pub(crate) fn fixed(settings: PidSettings) -> Self {
+    /// Given gains, not tuned.
+    pub fn fixed_gains(settings: PidSettings) -> Self {
         Self {
             settings,
             cost_ratio: None,
             evaluations: 0,
+            truth: None,
         }
     }
 }
@@ -87,57 +124,94 @@ impl LqgTuning {
     }
 }
 
-/// Eigenvalues this close to `z = 1` are left out of [`pid_loop_radius`].
-pub const INTEGRATOR_TOL: f64 = 1e-7;
+/// The PID's loop on the rig's truth model as the simulator runs it
+/// ([`crate::predict::truth_closed_loop`]: ZOH, delays, command scale; no noise, no limit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PidLoop {
+    /// Largest eigenvalue modulus of the loop with the integrators' equilibrium left out: up
+    /// to one eigenvalue per channel within [`INTEGRATOR_TOL`] of `z = 1`. On a velocity output
+    /// the plant's zero at `z = 1` cancels each integrator, and a constant integral with the
+    /// static deflection it causes is an equilibrium of the loop, not a growing mode.
+    pub radius: f64,
+    /// Largest eigenvalue modulus of the whole loop (the integrators' included).
+    pub full_radius: f64,
+    /// Largest closed- over open-loop magnitude `|T| / |G_d|` (disturbance -> measured output)
+    /// on the check lines, dB, and its line, Hz.
+    pub worst_db: f64,
+    pub worst_hz: f64,
+}
 
-/// Spectral radius of the linear loop of the discrete plant `(A, B, C)` with the PID of
-/// `control::pid` on output 0 (every channel reads it), state `[x; ts sum e; e(k-1); D(k-1)]`.
-/// The eigenvalue at `z = 1` (within [`INTEGRATOR_TOL`]) is left out: on a velocity output the
-/// plant's zero at `z = 1` cancels the integrator, and a constant integral with the static
-/// deflection it causes is an equilibrium of the loop, not a growing mode.
-pub fn pid_loop_radius(plant: &StateSpace, pid: &PidSettings) -> Result<f64, ExperimentError> {
-    let (a, b, c) = (plant.a(), plant.b(), plant.c());
-    let n = plant.nstates();
-    let dim = n + 3;
-    let ts = pid.ts;
-    let mut u = Mat::<f64>::zeros(pid.channels.len(), dim);
-    for (i, ch) in pid.channels.iter().enumerate() {
-        let alpha = ch.derivative_filter / (ch.derivative_filter + ts);
-        let beta = (1.0 - alpha) / ts;
-        for j in 0..n {
-            u[(i, j)] = -(ch.kp + ch.ki * ts + ch.kd * beta) * c[(ch.output, j)];
-        }
-        u[(i, n)] = -ch.ki;
-        u[(i, n + 1)] = ch.kd * beta;
-        u[(i, n + 2)] = -ch.kd * alpha;
+impl PidLoop {
+    /// How far the loop lies outside the limits of the tuning, 0 inside both:
+    /// `max(0, radius - (1 - m)) / m + max(0, worst_db - A) / A` with `m` =
+    /// [`PID_STABILITY_MARGIN`] and `A` = [`PID_MAX_AMPLIFICATION_DB`].
+    pub fn violation(&self) -> f64 {
+        let m = PID_STABILITY_MARGIN;
+        let a = PID_MAX_AMPLIFICATION_DB;
+        (self.radius - (1.0 - m)).max(0.0) / m + (self.worst_db - a).max(0.0) / a
     }
-    let bu = b * &u;
-    let ch0 = pid.channels.first().ok_or(ExperimentError::Tuning(
-        "the PID has no channel".to_string(),
-    ))?;
-    let alpha = ch0.derivative_filter / (ch0.derivative_filter + ts);
-    let beta = (1.0 - alpha) / ts;
-    let mut t = Mat::<f64>::zeros(dim, dim);
-    for r in 0..n {
-        for col in 0..dim {
-            t[(r, col)] = bu[(r, col)] + if col < n { a[(r, col)] } else { 0.0 };
-        }
+
+    /// Inside both limits of the tuning: `radius <= 1 - PID_STABILITY_MARGIN` and
+    /// `worst_db <= PID_MAX_AMPLIFICATION_DB`.
+    pub fn admissible(&self) -> bool {
+        self.violation() == 0.0
     }
-    for j in 0..n {
-        let cj = c[(ch0.output, j)];
-        t[(n, j)] = ts * cj;
-        t[(n + 1, j)] = cj;
-        t[(n + 2, j)] = beta * cj;
-    }
-    t[(n, n)] = 1.0;
-    t[(n + 2, n + 1)] = -beta;
-    t[(n + 2, n + 2)] = alpha;
-    let eig = eigenvalues_by_modulus(&t)
-        .map_err(|e| ExperimentError::Tuning(format!("PID loop eigenvalues: {e}")))?;
-    Ok(eig
+}
+
+/// The loop of `pid` (design units) on the truth of `ctx` ([`PidLoop`]). The check lines: every
+/// [`PID_CHECK_STEP_HZ`] from one step to the Nyquist frequency, and the frequency of every
+/// closed-loop eigenvalue with modulus above 0.99 (a lightly damped closed-loop mode peaks
+/// there, narrower than the grid).
+pub fn pid_loop(ctx: &Bench, pid: &PidSettings) -> Result<PidLoop, ExperimentError> {
+    let setup = ctx.setup();
+    let loop_error = |e: &dyn std::fmt::Display| {
+        ExperimentError::Tuning(format!("the PID's loop on the truth: {e}"))
+    };
+    let k = LinearController::pid(pid, &setup.measured, &setup.actuators)
+        .map_err(|e| loop_error(&e))?;
+    let (closed, open) = truth_closed_loop(ctx, &k).map_err(|e| loop_error(&e))?;
+    let mut eig = eigenvalues_by_modulus(closed.a()).map_err(|e| loop_error(&e))?;
+    let full_radius = eig.first().map_or(0.0, |z| z.norm());
+    let ts = 1.0 / ctx.fs_hz();
+    let nyquist = 0.5 / ts;
+    let count = (nyquist / PID_CHECK_STEP_HZ).floor() as usize;
+    let mut lines: Vec<f64> = (1..=count).map(|k| k as f64 * PID_CHECK_STEP_HZ).collect();
+    lines.extend(
+        eig.iter()
+            .filter(|z| z.norm() > 0.99 && z.im > 0.0)
+            .map(|z| z.arg() / (2.0 * std::f64::consts::PI * ts)),
+    );
+    let one = num_complex::Complex64::new(1.0, 0.0);
+    eig.sort_by(|a, b| (a - one).norm().total_cmp(&(b - one).norm()));
+    let integrators = eig
         .iter()
-        .filter(|z| (*z - num_complex::Complex64::new(1.0, 0.0)).norm() > INTEGRATOR_TOL)
-        .fold(0.0, |r, z| r.max(z.norm())))
+        .take(pid.channels.len())
+        .take_while(|z| (*z - one).norm() <= INTEGRATOR_TOL)
+        .count();
+    let radius = eig[integrators..]
+        .iter()
+        .fold(0.0f64, |r, z| r.max(z.norm()));
+    let (mut worst_db, mut worst_hz) = (f64::NEG_INFINITY, f64::NAN);
+    let (t, g) = (closed.freqresp(&lines)?, open.freqresp(&lines)?);
+    for ((t, g), &f) in t.iter().zip(&g).zip(&lines) {
+        for i in 0..t.nrows() {
+            for j in 0..t.ncols() {
+                let db = 20.0 * (t[(i, j)].norm() / g[(i, j)].norm()).log10();
+                // NaN (0 / 0) counts as the worst
+                let db = if db.is_nan() { f64::INFINITY } else { db };
+                if db > worst_db {
+                    worst_db = db;
+                    worst_hz = f;
+                }
+            }
+        }
+    }
+    Ok(PidLoop {
+        radius,
+        full_radius,
+        worst_db,
+        worst_hz,
+    })
 }
 
 fn output_rms(run: &Run) -> f64 {
@@ -149,27 +223,20 @@ fn output_rms(run: &Run) -> f64 {
     (y.iter().map(|v| v * v).sum::<f64>() / y.len().max(1) as f64).sqrt()
 }
 
-/// Tune the PID on the pulse test (the module documentation states the procedure).
+/// Tune the PID on the pulse test (the module documentation states the procedure), with the
+/// roll-off at [`PID_ROLLOFF_HZ`].
 pub fn tune_pid(ctx: &Bench) -> Result<PidTuning, ExperimentError> {
+    tune_pid_with(ctx, Some(PID_ROLLOFF_HZ))
+}
+
+/// [`tune_pid`] with the roll-off at `rolloff_hz` (`None`: without one).
+pub fn tune_pid_with(ctx: &Bench, rolloff_hz: Option<f64>) -> Result<PidTuning, ExperimentError> {
     let sim = ctx.closed_loop()?;
     let w = ctx.disturbance(Scenario::Pulse, Some(PID_TEST_S))?;
     let setup = ctx.setup();
     let u_max = setup.u_max / ctx.command_scale;
     let ts = ctx.design.config.ts;
     let (m, p) = (setup.actuators.len(), setup.measured.len());
-    // the loop the PID closes, in design units: truth actuators -> measured outputs
-    let act: Vec<&str> = setup.actuators.iter().map(String::as_str).collect();
-    let meas: Vec<&str> = setup.measured.iter().map(String::as_str).collect();
-    let seen = ctx.plant.select(&act, &meas)?;
-    let seen = StateSpace::new(
-        seen.domain(),
-        seen.a().clone(),
-        seen.b() * faer::Scale(ctx.command_scale),
-        seen.c().clone(),
-        seen.d() * faer::Scale(ctx.command_scale),
-        seen.inputs().to_vec(),
-        seen.outputs().to_vec(),
-    )?;
     let mut open_loop = ctx.open_loop();
     let open = sim.run(open_loop.as_mut(), &[&w])?;
     let open_rms = output_rms(&open);
@@ -195,6 +262,7 @@ pub fn tune_pid(ctx: &Bench) -> Result<PidTuning, ExperimentError> {
                 ki: x[3 * i + 1],
                 kd: x[3 * i + 2],
                 derivative_filter: PID_DERIVATIVE_FILTER_S,
+                rolloff_hz,
                 u_max,
             })
             .collect(),
@@ -204,8 +272,9 @@ pub fn tune_pid(ctx: &Bench) -> Result<PidTuning, ExperimentError> {
     let mut evaluations = 0usize;
     let mut cost = |x: &[f64]| -> Result<f64, ExperimentError> {
         let s = settings_of(x);
-        if pid_loop_radius(&seen, &s)? >= 1.0 - PID_STABILITY_MARGIN {
-            return Ok(f64::INFINITY);
+        let violation = pid_loop(ctx, &s)?.violation();
+        if violation > 0.0 {
+            return Ok(INADMISSIBLE + violation);
         }
         evaluations += 1;
         let mut pid = ctx.scaled(Box::new(Pid::new(s)?));
@@ -239,10 +308,22 @@ pub fn tune_pid(ctx: &Bench) -> Result<PidTuning, ExperimentError> {
             }
         }
     }
+    if best >= INADMISSIBLE {
+        return Err(ExperimentError::Tuning(format!(
+            "no PID gains inside the loop limits found (radius <= {}, amplification <= {} dB; \
+             closest: {:.3e} over)",
+            1.0 - PID_STABILITY_MARGIN,
+            PID_MAX_AMPLIFICATION_DB,
+            best - INADMISSIBLE
+        )));
+    }
+    let settings = settings_of(&x);
+    let truth = pid_loop(ctx, &settings)?;
     Ok(PidTuning {
-        settings: settings_of(&x),
+        settings,
         cost_ratio: Some(best),
         evaluations,
+        truth: Some(truth),
     })
 }
 

@@ -57,7 +57,7 @@ pub use nyquist::Nyquist;
 pub use truth::{truth_closed_loop, truth_loop, TruthLoop};
 
 use crate::evaluate::EvalError;
-use crate::experiments::ExperimentError;
+use crate::experiments::error::ExperimentError;
 use avc_control::design::RepetitiveDesign;
 use avc_control::linear::{LinearController, LinearError};
 use avc_ident::frf::{Frf, FrfError};

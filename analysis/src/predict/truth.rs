@@ -1,5 +1,5 @@
 //! The exact discrete closed loop of a linear controller on the rig's truth model, wired as the
-//! simulator runs it ([`crate::sim`], [`crate::experiments::ExperimentContext`]): the truth ZOH
+//! simulator runs it ([`crate::sim`], [`crate::experiments::bench::Bench`]): the truth ZOH
 //! at the design's period (actuator volts), the controller's commands times the command scale,
 //! the output delay `d_y` and input delay `d_u` in whole samples, the feedthrough of the held
 //! voltage `v(k-1)`. Per step, from the state `[x; xi; y(k-1..k-d_y); u(k-1..k-d_u); v(k-1)]`:
@@ -14,7 +14,7 @@
 
 use super::metrics::{pair_metrics, PairMetrics};
 use super::{PredictError, PredictSettings};
-use crate::experiments::ExperimentContext;
+use crate::experiments::bench::Bench;
 use avc_control::linear::LinearController;
 use avc_ident::frf::Frf;
 use avc_ident::lti::{find_channels, Domain, LtiError, StateSpace};
@@ -97,10 +97,11 @@ fn positions(names: &[String], wanted: &[String], what: &str) -> Result<Vec<usiz
 }
 
 /// The closed loop (disturbances -> measured outputs, discrete) and the open loop of the same
-/// channels, on the truth model of `ctx` with `controller` (its inputs the measured outputs,
+/// channels, on the truth model of the bench `ctx` (an `ExperimentContext` dereferences to
+/// one) with `controller` (its inputs the measured outputs,
 /// its outputs the actuators, in the setup's order).
 pub fn truth_closed_loop(
-    ctx: &ExperimentContext,
+    ctx: &Bench,
     controller: &LinearController,
 ) -> Result<(StateSpace, StateSpace), PredictError> {
     let plant = ctx.plant();
@@ -248,7 +249,7 @@ fn frf(sys: &StateSpace, freqs_hz: &[f64]) -> Result<Frf, PredictError> {
 /// the lines `freqs_hz` (below the Nyquist frequency), the closed- and open-loop FRF and the
 /// metrics of `settings`.
 pub fn truth_loop(
-    ctx: &ExperimentContext,
+    ctx: &Bench,
     controller: &LinearController,
     freqs_hz: &[f64],
     settings: &PredictSettings,

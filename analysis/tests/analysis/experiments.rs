@@ -11,6 +11,7 @@ use avc_analysis::evaluate::{
     closed_loop_frfs, controller_frfs, evaluate_runs, AnalyzeSettings, AWAY_BANDS_HZ,
     COHERENCE_REQUIRED,
 };
+use avc_analysis::experiments::tuning::{PID_ROLLOFF_HZ, PID_STABILITY_MARGIN};
 use avc_analysis::experiments::{
     run_scenario_for, BaselineSettings, ControllerKind, ExperimentContext, Scenario,
 };
@@ -124,13 +125,22 @@ fn mpc_attenuates_the_first_modes_on_random_noise() {
 }
 
 /// The PID tuning is deterministic, improves on the open loop on its pulse test, and keeps the
-/// truth loop stable; the LQG weight search matches (or approaches) the MPC's saturation time.
+/// truth loop stable with its margin and without spillover; the LQG weight search matches (or approaches) the MPC's saturation time.
 #[test]
 fn baselines_are_tuned_reproducibly() {
     let ctx = context();
     let pid = ctx.pid().unwrap().clone();
     let ratio = pid.cost_ratio.unwrap();
     assert!(ratio < 0.8, "pulse-test RMS ratio {ratio}");
+    // inside the limits of the tuning on the truth (radius, spillover), with the roll-off
+    let truth = pid.truth.unwrap();
+    assert!(truth.admissible(), "{truth:?}");
+    assert!(truth.radius <= 1.0 - PID_STABILITY_MARGIN && truth.worst_db <= 6.0);
+    assert!(pid
+        .settings
+        .channels
+        .iter()
+        .all(|c| c.rolloff_hz == Some(PID_ROLLOFF_HZ)));
     let again = context();
     assert_eq!(again.pid().unwrap(), &pid);
     let lqg = ctx.lqg().unwrap();
@@ -205,4 +215,24 @@ fn the_mpc_recovers_from_the_rig_saturation_event() {
     );
     assert!(mpc_event < open_event, "{mpc_event} vs open {open_event}");
     assert!(mpc_tail < 0.1 * open_tail, "{mpc_tail} vs open {open_tail}");
+}
+
+/// The PID tuning on a second beam (`tests/data/long_beam_rig.toml`: 0.52 m x 2.5 mm, its modes
+/// about 0.6 x the default's, more of them below the anti-aliasing filter): the tuned loop on
+/// that truth stays inside the tuning's limits (radius, no spillover) and improves on the open
+/// loop's pulse test. The design is the default rig's: the bench needs its period, channels and units only.
+#[test]
+fn the_pid_tuning_keeps_its_limits_on_a_second_beam() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let rig = RigConfig::read(&root.join("tests/data/long_beam_rig.toml")).unwrap();
+    let ctx = ExperimentContext::new(&rig, &design(), &BaselineSettings::default()).unwrap();
+    let pid = ctx.pid().unwrap();
+    let truth = pid.truth.unwrap();
+    eprintln!(
+        "second beam: modes {:?} Hz, PID pulse-test RMS ratio {:.4}, {truth:?}",
+        ctx.modes_hz(),
+        pid.cost_ratio.unwrap()
+    );
+    assert!(truth.admissible(), "{truth:?}");
+    assert!(pid.cost_ratio.unwrap() < 0.8);
 }

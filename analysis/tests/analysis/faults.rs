@@ -6,7 +6,7 @@
 
 use crate::experiments::context_with;
 use avc_analysis::evaluate::{evaluate_runs, AnalyzeSettings};
-use avc_analysis::experiments::tuning::PID_DERIVATIVE_FILTER_S;
+use avc_analysis::experiments::tuning::{PID_DERIVATIVE_FILTER_S, PID_ROLLOFF_HZ};
 use avc_analysis::experiments::{
     run_scenario_for, run_scenario_with_faults, BaselineSettings, ControllerKind,
     ExperimentContext, Scenario,
@@ -24,13 +24,14 @@ pub fn paper_baselines() -> BaselineSettings {
         ki,
         kd: 0.0,
         derivative_filter: PID_DERIVATIVE_FILTER_S,
+        rolloff_hz: Some(PID_ROLLOFF_HZ),
         u_max: 2.0,
     };
     BaselineSettings {
         pid: Some(PidSettings {
             ts: 5e-4,
             noutputs: 1,
-            channels: vec![channel(2.011006, -528.0478), channel(2.413207, -1868.477)],
+            channels: vec![channel(32.57829, 6214.716), channel(61.13457, 3615.096)],
             anti_windup: AntiWindup::Clamping,
             measurement: MeasurementCheck::default(),
         }),
@@ -70,8 +71,10 @@ fn rms(x: &[f64]) -> f64 {
 /// Issue 17's acceptance on 20 s of the random test: a 50 ms laser dropout at 1 s, a 0.2 s
 /// frozen sensor at 2 s and piezo1's line open for 5 s from 3 s. Every controller's commands
 /// stay finite and within +-200 V, and its output RMS over the last 10 s is within 10 % of the
-/// same run without faults (measured: MPC 0.970, MPC+DRC 0.970, LQG 1.000, MPC-paper 1.014;
-/// the PID 0.778, see below).
+/// same run without faults (measured: MPC 0.970, MPC+DRC 0.970, PID 1.000, LQG 1.000,
+/// MPC-paper 1.008). The PID's fault-free run settles since its tuning bounds its loop on the
+/// truth (radius 0.9892 without the integrators, at most +6 dB anywhere; before the roll-off:
+/// radius 0.99998 and +56.7 dB at 419 Hz, the ratio 0.778).
 #[test]
 fn every_controller_survives_dropout_frozen_sensor_and_open_actuator() {
     let ctx = context();
@@ -112,18 +115,6 @@ fn every_controller_survives_dropout_frozen_sensor_and_open_actuator() {
         let yb = b.channel(y).unwrap();
         let ratio = rms(&yb[yb.len() - last..]) / rms(&ya[ya.len() - last..]);
         report.push(format!("{kind} {ratio:.4}"));
-        if kind == ControllerKind::Pid {
-            // The PID baseline's own loop on the truth is marginal (its integrator's
-            // eigenvalue at z = 1, `the_designs_survive_shifted_modes_and_scaled_damping`) and
-            // its fault-free run is not stationary, so "the same run without faults" is no
-            // reference over a window 10 s later. Asserted instead: that this is still so.
-            let growth = rms(&ya[ya.len() - last..]) / rms(&ya[..last]);
-            assert!(
-                growth > 1.3,
-                "the fault-free PID run is stationary now ({growth}): assert its RMS ratio"
-            );
-            continue;
-        }
         assert!(
             (0.9..=1.1).contains(&ratio),
             "{kind}: last-10-s RMS ratio {ratio}"
@@ -194,9 +185,9 @@ fn faults_name_the_rigs_channels() {
 /// The robustness scan on three cases of issue 17's grid (8 s random runs), its verdicts
 /// pinned: with the modes 5 % lower or the damping doubled the MPCs and the LQG stay stable and
 /// the MPCs keep more than 20 dB on mode 1; with the modes 5 % higher and half the damping the
-/// MPC loop is unstable (radius 1.001) and only the LQG holds; the PID baseline is marginal on
-/// the truth's nominal modes (its integrator's eigenvalue at z = 1) and unstable with the
-/// modes shifted. The whole grid:
+/// MPC loop is unstable (radius 1.001) and only the LQG holds; the PID baseline (with its
+/// roll-off) is marginal in all three (radius 1 to eight digits: its integrators' equilibrium
+/// at z = 1, `experiments::tuning::PidLoop`), its runs bounded. The whole grid:
 /// `avc robustness` (table in ARCHITECTURE.md).
 #[test]
 fn the_designs_survive_shifted_modes_and_scaled_damping() {
@@ -223,7 +214,7 @@ fn the_designs_survive_shifted_modes_and_scaled_damping() {
     assert_eq!(rows.len(), 12);
     for (r, want) in rows.iter().zip(expected.iter().flatten()) {
         assert_eq!(r.stable(), *want, "{} at {:?}: {r:?}", r.controller, r.case);
-        if r.controller == "pid" && r.case.frequency_shift_pct == 0.0 {
+        if r.controller == "pid" {
             assert_eq!(r.stability(), Stability::Marginal, "{r:?}");
         }
         assert_eq!(r.spectral_radius.is_some(), r.controller != "mpc-drc");

@@ -109,14 +109,24 @@ impl Summary {
         let _ = writeln!(w, "## Baselines and amplitudes\n");
         let _ = writeln!(
             w,
-            "PID [Kp, Ki, Kd] per actuator: {}; pulse-test RMS over open loop {}. LQG output \
+            "PID [Kp, Ki, Kd] per actuator: {}; roll-off per actuator: {}; pulse-test RMS over \
+             open loop {}; its loop on the truth: spectral radius {:.8} (the integrators' \
+             equilibrium at z = 1 left out), worst amplification {:+.1} dB at {:.1} Hz. LQG output \
              weight {:.4e}, time at the limit {} s (target, the MPC's: {} s). Shaker amplitudes: {}.\n",
             b.pid_gains
                 .iter()
                 .map(|g| format!("[{:.4e}, {:.4e}, {:.4e}]", g[0], g[1], g[2]))
                 .collect::<Vec<_>>()
                 .join(", "),
+            b.pid_rolloff_hz
+                .iter()
+                .map(|f| f.map_or("none".to_string(), |f| format!("{f} Hz")))
+                .collect::<Vec<_>>()
+                .join(", "),
             opt(b.pid_cost_ratio),
+            b.pid_truth_radius,
+            b.pid_truth_worst_db,
+            b.pid_truth_worst_hz,
             b.lqg_output_weight,
             opt(b.lqg_saturation_s),
             opt(b.lqg_target_saturation_s),

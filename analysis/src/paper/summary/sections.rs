@@ -2,6 +2,7 @@
 //! controller the numbers of the evaluation, rounded ([`sig`]).
 
 use crate::evaluate::{band_rms_ratio, AwayCoherence, RunResult};
+use crate::experiments::tuning::pid_loop;
 use crate::experiments::{ExperimentContext, ExperimentError, Scenario};
 use crate::paper::outcome::ScenarioOutcome;
 use crate::paper::stages::{Designed, IdentifiedModel};
@@ -106,6 +107,14 @@ pub struct BaselineSummary {
     pub pid_gains: Vec<[f64; 3]>,
     /// Pulse-test output RMS of the tuned PID over the open loop's.
     pub pid_cost_ratio: Option<f64>,
+    /// Cut-off of the PID's roll-off per actuator, Hz (`None`: none).
+    pub pid_rolloff_hz: Vec<Option<f64>>,
+    /// The PID's loop on the truth: spectral radius without the integrators' equilibrium, and
+    /// the worst amplification `|T| / |G_d|`, dB, at its line, Hz
+    /// (`experiments::tuning::pid_loop`).
+    pub pid_truth_radius: f64,
+    pub pid_truth_worst_db: f64,
+    pub pid_truth_worst_hz: f64,
     pub lqg_output_weight: f64,
     pub lqg_target_saturation_s: Option<f64>,
     pub lqg_saturation_s: Option<f64>,
@@ -277,6 +286,10 @@ pub(super) fn baseline_summary(
 ) -> Result<BaselineSummary, ExperimentError> {
     let lqg = ctx.lqg()?;
     let pid = ctx.pid()?;
+    let truth = match pid.truth {
+        Some(t) => t,
+        None => pid_loop(ctx, &pid.settings)?,
+    };
     Ok(BaselineSummary {
         pid_gains: pid
             .settings
@@ -285,6 +298,10 @@ pub(super) fn baseline_summary(
             .map(|c| [sig(c.kp), sig(c.ki), sig(c.kd)])
             .collect(),
         pid_cost_ratio: pid.cost_ratio.map(sig),
+        pid_rolloff_hz: pid.settings.channels.iter().map(|c| c.rolloff_hz).collect(),
+        pid_truth_radius: sig(truth.radius),
+        pid_truth_worst_db: sig(truth.worst_db),
+        pid_truth_worst_hz: sig(truth.worst_hz),
         lqg_output_weight: sig(lqg.output_weight),
         lqg_target_saturation_s: lqg.target_saturation_s.map(sig),
         lqg_saturation_s: lqg.saturation_s.map(sig),
