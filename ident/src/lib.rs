@@ -52,5 +52,6 @@ pub mod tdms;
 #[cfg(test)]
 mod test_filters;
 pub mod uff;
+pub mod units;
 pub mod window;
 pub mod zeros;

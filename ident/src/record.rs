@@ -20,6 +20,7 @@
 
 use crate::fsio::WriteError;
 use crate::table::{push_f64, Delimiter, Table, TableError};
+use crate::units::{self, Unit};
 use std::path::{Path, PathBuf};
 
 /// Largest deviation of a time stamp from the uniform grid, in sample periods.
@@ -73,6 +74,8 @@ pub struct TimeRecord {
     t0_s: f64,
     names: Vec<String>,
     data: Vec<Vec<f64>>,
+    /// The unit of every channel (`None`: not known).
+    units: Vec<Option<Unit>>,
 }
 
 impl TimeRecord {
@@ -147,9 +150,26 @@ impl TimeRecord {
         Ok(TimeRecord {
             fs_hz,
             t0_s,
+            units: vec![None; names.len()],
             names,
             data,
         })
+    }
+
+    /// The same record with the unit of every channel (`None`: not known), one per channel.
+    pub fn with_units(mut self, units: Vec<Option<Unit>>) -> Result<TimeRecord, RecordError> {
+        if units.len() != self.names.len() {
+            return Err(RecordError::BadNames {
+                problem: format!("{} units for {} channels", units.len(), self.names.len()),
+            });
+        }
+        self.units = units;
+        Ok(self)
+    }
+
+    /// The unit of every channel, in the order of [`names`](Self::names).
+    pub fn units(&self) -> &[Option<Unit>] {
+        &self.units
     }
 
     /// Sample rate in Hz.
@@ -406,12 +426,19 @@ fn parse(
         }
     };
     let names = t.header.split_off(1);
+    let units = units::from_comments(&t.comments, UNIT, &names)
+        .map_err(|(line, msg)| format(line, 1, msg))?;
     let data = t.columns.split_off(1);
-    TimeRecord::checked(fs_hz, t0_s, names, data, gaps).map_err(|source| RecordFileError::Record {
-        path: path.to_path_buf(),
-        source,
-    })
+    TimeRecord::checked(fs_hz, t0_s, names, data, gaps)
+        .and_then(|r| r.with_units(units))
+        .map_err(|source| RecordFileError::Record {
+            path: path.to_path_buf(),
+            source,
+        })
 }
+
+/// The comment key prefix of a channel's unit (`# unit.<name>=<unit>`, [`crate::units`]).
+const UNIT: &str = "unit";
 
 /// Check that `time` is strictly increasing and uniform; return the derived rate (None for a
 /// single sample) or the line and message of the first offending row.
@@ -448,10 +475,16 @@ fn check_time_column(time: &[f64], lines: &[usize]) -> Result<Option<f64>, (usiz
     Ok(Some(fs))
 }
 
-/// The record as CSV text: `# fs_hz=`, header `time_s,<names>`, one row per sample.
+/// The record as CSV text: `comments`, the known units (`# unit.<name>=...`), `# fs_hz=`,
+/// header `time_s,<names>`, one row per sample.
 pub fn record_to_csv(rec: &TimeRecord, comments: &[&str]) -> String {
     let mut s = String::with_capacity(24 * (rec.names.len() + 1) * (rec.len() + 2));
-    for c in comments {
+    let unit_lines = units::to_comments(UNIT, &rec.names, &rec.units);
+    for c in comments
+        .iter()
+        .copied()
+        .chain(unit_lines.iter().map(String::as_str))
+    {
         for l in c.lines() {
             s.push_str("# ");
             s.push_str(l);

@@ -1,18 +1,25 @@
-//! `avc inspect`: what a model is — dimensions, poles, modes, DC gain, FRF peaks.
+//! `avc inspect`: what a model is — dimensions, poles, modes, DC gain, FRF peaks; or what a
+//! measurement file holds (`inspect_data`).
 
+use super::input::MatArgs;
 use super::CmdResult;
+use avc_ident::import::{read_data, Format};
 use avc_ident::lti::{Domain, Mode, StateSpace};
 use avc_ident::model_io::read_model;
 use num_complex::Complex64;
 use std::path::PathBuf;
 
-/// Print a model's dimensions, poles, modes (Hz, damping), DC gain and FRF peaks.
+/// Print a model's dimensions, poles, modes (Hz, damping), DC gain and FRF peaks; or the size,
+/// channels and channel units of an FRF or a time record (CSV, UFF, MAT, TDMS).
 ///
-/// Example: `avc inspect datasets/appendix_a/plant.json --json`
+/// Examples: `avc inspect datasets/appendix_a/plant.json --json`,
+/// `avc inspect datasets/rig/plant_frf.csv`
 #[derive(clap::Args)]
 pub struct Args {
-    /// Model JSON.
+    /// Model JSON (`.json`), or an FRF or time record (.csv, .uff/.unv, .mat, .tdms).
     model: PathBuf,
+    #[command(flatten)]
+    mat: MatArgs,
     /// Machine-readable JSON on stdout instead of the tables.
     #[arg(long)]
     json: bool,
@@ -89,6 +96,14 @@ fn peaks(sys: &StateSpace, modes: &[Mode]) -> Result<Vec<Peak>, avc_ident::lti::
 }
 
 pub fn run(a: Args) -> CmdResult {
+    let is_model = a
+        .model
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if !is_model {
+        let data = read_data(&a.model, Format::Auto, &a.mat.options())?;
+        return super::inspect_data::run(&a.model, &data, a.json);
+    }
     let ctx = |e: avc_ident::lti::LtiError| format!("{}: {e}", a.model.display());
     let full = read_model(&a.model)?;
     let sys = if a.inputs.is_some() || a.outputs.is_some() {

@@ -10,6 +10,7 @@ pub mod identify;
 pub mod impact;
 pub mod input;
 pub mod inspect;
+mod inspect_data;
 pub mod paper;
 pub mod predict;
 pub mod report;

@@ -17,6 +17,7 @@
 
 use crate::fsio::WriteError;
 use crate::table::{push_f64, Delimiter, Table, TableError};
+use crate::units::{self, Unit};
 use faer::Mat;
 use num_complex::Complex64;
 use std::path::{Path, PathBuf};
@@ -108,6 +109,9 @@ pub struct Frf {
     h: Vec<Mat<Complex64>>,
     coherence: Option<Vec<Mat<f64>>>,
     std: Option<Vec<Mat<f64>>>,
+    /// The unit of every output and of every input (`None`: not known).
+    output_units: Vec<Option<Unit>>,
+    input_units: Vec<Option<Unit>>,
 }
 
 fn names_error(e: crate::lti::LtiError) -> FrfError {
@@ -212,6 +216,8 @@ impl Frf {
             h,
             coherence,
             std: None,
+            output_units: vec![None; p],
+            input_units: vec![None; m],
         })
     }
 
@@ -252,6 +258,29 @@ impl Frf {
         Ok(self)
     }
 
+    /// The same FRF with the unit of every output and every input (`None`: not known).
+    pub fn with_units(
+        mut self,
+        outputs: Vec<Option<Unit>>,
+        inputs: Vec<Option<Unit>>,
+    ) -> Result<Frf, FrfError> {
+        for (field, units, n) in [
+            ("output_units", &outputs, self.noutputs()),
+            ("input_units", &inputs, self.ninputs()),
+        ] {
+            if units.len() != n {
+                return Err(FrfError::Dimension {
+                    field,
+                    expected: format!("{n} units"),
+                    found: units.len().to_string(),
+                });
+            }
+        }
+        self.output_units = outputs;
+        self.input_units = inputs;
+        Ok(self)
+    }
+
     /// Frequencies in Hz.
     pub fn freqs_hz(&self) -> &[f64] {
         &self.freqs_hz
@@ -275,6 +304,18 @@ impl Frf {
     /// Standard deviation of the complex estimate per pair and line, when known.
     pub fn std(&self) -> Option<&[Mat<f64>]> {
         self.std.as_deref()
+    }
+    /// The unit of every output, when known.
+    pub fn output_units(&self) -> &[Option<Unit>] {
+        &self.output_units
+    }
+    /// The unit of every input, when known.
+    pub fn input_units(&self) -> &[Option<Unit>] {
+        &self.input_units
+    }
+    /// The unit of `H[k][(i, j)]`, output over input (e.g. `m/s / V`), when both are known.
+    pub fn pair_unit(&self, i: usize, j: usize) -> Option<String> {
+        units::ratio(self.output_units[i].as_ref(), self.input_units[j].as_ref())
     }
     /// Number of frequency lines.
     pub fn nfreqs(&self) -> usize {
@@ -318,6 +359,8 @@ impl Frf {
             self.coherence.as_ref().map(pick),
         )?;
         out.std = self.std.as_ref().map(pick);
+        out.output_units = iy.iter().map(|&i| self.output_units[i].clone()).collect();
+        out.input_units = iu.iter().map(|&j| self.input_units[j].clone()).collect();
         Ok(out)
     }
 
@@ -340,6 +383,8 @@ impl Frf {
             h: self.h[lo..hi].to_vec(),
             coherence: self.coherence.as_ref().map(|c| c[lo..hi].to_vec()),
             std: self.std.as_ref().map(|c| c[lo..hi].to_vec()),
+            output_units: self.output_units.clone(),
+            input_units: self.input_units.clone(),
         })
     }
 
@@ -594,11 +639,29 @@ pub fn parse_frf_with(text: &str, path: &Path, delimiter: Delimiter) -> Result<F
             ));
         }
     }
+    let unit_comments = |prefix| {
+        let names = if prefix == OUTPUT_UNIT {
+            &outputs
+        } else {
+            &inputs
+        };
+        units::from_comments(&t.comments, prefix, names).map_err(|(line, msg)| {
+            FrfFileError::Format {
+                path: path.to_path_buf(),
+                line,
+                column: 1,
+                field: format!("# {prefix}"),
+                msg,
+            }
+        })
+    };
+    let (output_units, input_units) = (unit_comments(OUTPUT_UNIT)?, unit_comments(INPUT_UNIT)?);
     let frf = Frf::new(t.columns[0].clone(), outputs, inputs, h, coherence);
     let frf = match (frf, std) {
         (Ok(f), Some(sd)) => f.with_std(sd),
         (f, _) => f,
-    };
+    }
+    .and_then(|f| f.with_units(output_units, input_units));
     frf.map_err(|source| match source {
         FrfError::BadFrequency {
             index,
@@ -617,14 +680,26 @@ pub fn parse_frf_with(text: &str, path: &Path, delimiter: Delimiter) -> Result<F
     })
 }
 
+/// The comment key prefix of an output's unit (`# output_unit.<name>=<unit>`, [`crate::units`]).
+const OUTPUT_UNIT: &str = "output_unit";
+/// The comment key prefix of an input's unit (`# input_unit.<name>=<unit>`).
+const INPUT_UNIT: &str = "input_unit";
+
 /// The FRF as CSV text in the re/im form (pairs ordered output-major), `.coh` and `.std` when
 /// present.
-/// `comments` become `# ` lines before the header.
+/// `comments` become `# ` lines before the header, followed by the known units
+/// (`# output_unit.<y>=...`, `# input_unit.<u>=...`).
 pub fn frf_to_csv(frf: &Frf, comments: &[&str]) -> String {
     let (p, m) = (frf.noutputs(), frf.ninputs());
     let per_pair = 2 + usize::from(frf.coherence.is_some()) + usize::from(frf.std.is_some());
     let mut s = String::with_capacity(24 * (1 + per_pair * p * m) * (frf.nfreqs() + 2));
-    for c in comments {
+    let unit_lines = [
+        units::to_comments(OUTPUT_UNIT, &frf.outputs, &frf.output_units),
+        units::to_comments(INPUT_UNIT, &frf.inputs, &frf.input_units),
+    ]
+    .concat();
+    let unit_lines = unit_lines.iter().map(String::as_str);
+    for c in comments.iter().copied().chain(unit_lines) {
         for l in c.lines() {
             s.push_str("# ");
             s.push_str(l);

@@ -154,3 +154,45 @@ fn bad_files_name_the_place() {
     let e = err("freq_hz,y/u.re,y/u.im\n-1,1,1\n");
     assert!(e.starts_with("h.csv:2:1:") && e.contains("negative"), "{e}");
 }
+
+#[test]
+fn units_round_trip_in_comments_and_old_files_have_none() {
+    let old = parse_frf(
+        "# units: m/s/V\nfreq_hz,ldv/piezo1.re,ldv/piezo1.im\n1,1,0\n",
+        p(),
+    )
+    .unwrap();
+    assert_eq!(
+        (old.output_units(), old.input_units()),
+        (&[None][..], &[None][..])
+    );
+    assert_eq!(old.pair_unit(0, 0), None);
+    let unit = |s: &str| crate::units::Unit::new(s).unwrap();
+    let a = sample(true)
+        .with_units(vec![unit("m/s"), None], vec![unit("V"), None, unit("N")])
+        .unwrap();
+    let text = frf_to_csv(&a, &["made by a test"]);
+    assert!(
+        text.starts_with(
+            "# made by a test\n# output_unit.ldv=m/s\n# input_unit.piezo1=V\n# input_unit.shaker=N\nfreq_hz,"
+        ),
+        "{text}"
+    );
+    let b = parse_frf(&text, p()).unwrap();
+    assert_eq!(b, a);
+    assert_eq!(b.pair_unit(0, 2).as_deref(), Some("m/s / N"));
+    // Units follow select (by name) and band.
+    let s = b
+        .select(&["shaker", "piezo1"], &["ldv"])
+        .unwrap()
+        .band(0.1, 0.3)
+        .unwrap();
+    assert_eq!(s.input_units(), [unit("N"), unit("V")]);
+    assert_eq!(s.pair_unit(0, 0).as_deref(), Some("m/s / N"));
+    let e = err("# input_unit.piezo9=V\nfreq_hz,ldv/piezo1.re,ldv/piezo1.im\n1,1,0\n");
+    assert!(
+        e.starts_with("h.csv:1:1:") && e.contains("no channel `piezo9`"),
+        "{e}"
+    );
+    assert!(a.clone().with_units(vec![None], vec![]).is_err());
+}

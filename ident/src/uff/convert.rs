@@ -10,12 +10,20 @@
 //! start and step (which record 7 rounds to six digits) in ID line 5 as
 //! `avc: y=<output> u=<input> x0=<start> dx=<step>`; the reader prefers that line when it agrees
 //! with record 7, so workbench files round-trip exactly.
+//!
+//! Units ([`crate::units`]): an FRF record's ordinate numerator (record 9) is its output's unit,
+//! the ordinate denominator (record 10) its input's; a time response's record 9 is its
+//! channel's unit. Read: the axis units label (`NONE` or blank: unknown), the axis label as the
+//! quantity and the four data characteristics codes; the records of one channel must agree.
+//! Written: the same fields back (record 8 is `18 Frequency Hz` or `17 Time s`, record 11
+//! `NONE`); a channel without a unit gets units `NONE` as before.
 
 use super::{Abscissa, AxisInfo, Dof, FunctionType, Ordinate, Precision, Record58};
 use crate::frf::Frf;
 use crate::names::{channel_name, unique_names};
 use crate::record::TimeRecord;
 use crate::table::fmt_f64;
+use crate::units::{UffCodes, Unit};
 use faer::Mat;
 use num_complex::Complex64;
 
@@ -81,6 +89,48 @@ fn input_name(r: &Record58) -> String {
     avc_line(r)
         .u
         .unwrap_or_else(|| channel_name(&r.reference.channel_name()))
+}
+
+/// The unit an axis describes (see the module documentation).
+fn axis_unit(a: &AxisInfo) -> Result<Option<Unit>, String> {
+    let unit = Unit::new(&a.units).map_err(|e| e.to_string())?;
+    Ok(unit.map(|u| {
+        u.with_quantity(&a.label).with_codes(UffCodes {
+            data_type: a.data_type,
+            length_exp: a.length_exp,
+            force_exp: a.force_exp,
+            temperature_exp: a.temperature_exp,
+        })
+    }))
+}
+
+/// Record `axis` (1 numerator, 2 denominator) of every record as the unit of channel
+/// `index(r)`: the known ones must agree.
+fn channel_units(
+    records: &[&Record58],
+    axis: usize,
+    names: &[String],
+    index: impl Fn(&Record58) -> usize,
+) -> Result<Vec<Option<Unit>>, String> {
+    let mut units: Vec<Option<Unit>> = vec![None; names.len()];
+    for r in records {
+        let Some(u) = axis_unit(&r.axes[axis])? else {
+            continue;
+        };
+        let i = index(r);
+        match &units[i] {
+            Some(known) if known.label() != u.label() => {
+                return Err(format!(
+                    "channel `{}`: record {} of its datasets 58 gives the unit `{known}` in one and `{u}` in another",
+                    names[i],
+                    8 + axis
+                ))
+            }
+            Some(_) => {}
+            None => units[i] = Some(u),
+        }
+    }
+    Ok(units)
 }
 
 fn summary(records: &[Record58]) -> String {
@@ -206,7 +256,12 @@ pub fn frf_from_records(records: &[Record58]) -> Result<Frf, String> {
         }
         Some(c)
     };
-    Frf::new(freqs, outputs, inputs, h, coherence).map_err(|e| e.to_string())
+    let position = |names: &[String], n: String| names.iter().position(|x| *x == n).unwrap_or(0);
+    let output_units = channel_units(&frfs, 1, &outputs, |r| position(&outputs, output_name(r)))?;
+    let input_units = channel_units(&frfs, 2, &inputs, |r| position(&inputs, input_name(r)))?;
+    Frf::new(freqs, outputs, inputs, h, coherence)
+        .and_then(|f| f.with_units(output_units, input_units))
+        .map_err(|e| e.to_string())
 }
 
 /// The time record of the function-type-1 records: one channel each, common length and rate.
@@ -249,7 +304,13 @@ pub fn record_from_records(records: &[Record58]) -> Result<TimeRecord, String> {
         });
     }
     let names = unique_names(times.iter().map(|r| output_name(r)).collect());
-    TimeRecord::new(1.0 / dt, t0, names, data).map_err(|e| e.to_string())
+    let units = times
+        .iter()
+        .map(|r| axis_unit(&r.axes[1]))
+        .collect::<Result<Vec<_>, String>>()?;
+    TimeRecord::new(1.0 / dt, t0, names, data)
+        .and_then(|r| r.with_units(units))
+        .map_err(|e| e.to_string())
 }
 
 fn id_lines(description: String, avc: String) -> [String; 5] {
@@ -293,6 +354,22 @@ fn axis(data_type: i32, label: &str, units: &str) -> AxisInfo {
     }
 }
 
+/// The axis of a channel's unit; `unknown_label` and units `NONE` without one.
+fn unit_axis(unit: Option<&Unit>, unknown_label: &str) -> AxisInfo {
+    let Some(u) = unit else {
+        return axis(0, unknown_label, "NONE");
+    };
+    let c = u.codes();
+    AxisInfo {
+        data_type: c.data_type,
+        length_exp: c.length_exp,
+        force_exp: c.force_exp,
+        temperature_exp: c.temperature_exp,
+        label: u.quantity().unwrap_or("NONE").into(),
+        units: u.label().into(),
+    }
+}
+
 /// One FRF record per pair (output-major), then one coherence record per pair when present.
 pub fn frf_to_records(frf: &Frf, precision: Precision) -> Vec<Record58> {
     let f = frf.freqs_hz();
@@ -306,6 +383,14 @@ pub fn frf_to_records(frf: &Frf, precision: Precision) -> Vec<Record58> {
     let mut out = Vec::new();
     let mut push = |function, i: usize, j: usize, ordinate, label: &str| {
         let (y, u) = (&frf.outputs()[i], &frf.inputs()[j]);
+        let (numerator, denominator) = if function == FunctionType::Frf {
+            (
+                unit_axis(frf.output_units()[i].as_ref(), label),
+                unit_axis(frf.input_units()[j].as_ref(), "NONE"),
+            )
+        } else {
+            (axis(0, label, "NONE"), axis(0, "NONE", "NONE"))
+        };
         out.push(Record58 {
             id_lines: id_lines(format!("{label} {y}/{u}"), format!("y={y} u={u}{xs}")),
             function,
@@ -319,8 +404,8 @@ pub fn frf_to_records(frf: &Frf, precision: Precision) -> Vec<Record58> {
             z_value: 0.0,
             axes: [
                 axis(18, "Frequency", "Hz"),
-                axis(0, label, "NONE"),
-                axis(0, "NONE", "NONE"),
+                numerator,
+                denominator,
                 axis(0, "NONE", "NONE"),
             ],
             ordinate,
@@ -360,8 +445,9 @@ pub fn record_to_records(rec: &TimeRecord, precision: Precision) -> Vec<Record58
     rec.names()
         .iter()
         .zip(rec.channels())
+        .zip(rec.units())
         .enumerate()
-        .map(|(i, (name, x))| Record58 {
+        .map(|(i, ((name, x), unit))| Record58 {
             id_lines: id_lines(
                 format!("Time {name}"),
                 format!("y={name} x0={} dx={}", fmt_f64(rec.t0_s()), fmt_f64(dt)),
@@ -383,10 +469,9 @@ pub fn record_to_records(rec: &TimeRecord, precision: Precision) -> Vec<Record58
             z_value: 0.0,
             axes: [
                 axis(17, "Time", "s"),
-                axis(
-                    0,
+                unit_axis(
+                    unit.as_ref(),
                     name.chars().take(20).collect::<String>().as_str(),
-                    "NONE",
                 ),
                 axis(0, "NONE", "NONE"),
                 axis(0, "NONE", "NONE"),

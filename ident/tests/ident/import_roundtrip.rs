@@ -5,7 +5,8 @@ use avc_ident::import::{
     read_data, read_frf, read_record, write_data, Data, Format, RecordOptions,
 };
 use avc_ident::record::TimeRecord;
-use avc_ident::uff::Encoding;
+use avc_ident::uff::{frf_from_records, frf_to_records, parse_uff, uff_bytes, Encoding, Precision};
+use avc_ident::units::{UffCodes, Unit};
 use faer::Mat;
 use num_complex::Complex64;
 use std::path::{Path, PathBuf};
@@ -45,6 +46,27 @@ fn sample_frf(freqs: Vec<f64>) -> Frf {
         Some(coh),
     )
     .unwrap()
+    .with_units(
+        vec![
+            Some(unit("m/s").with_quantity("Velocity").with_codes(UffCodes {
+                data_type: 11,
+                length_exp: 1,
+                ..UffCodes::default()
+            })),
+            None,
+        ],
+        vec![Some(unit("V")), Some(unit("V")), Some(unit("N"))],
+    )
+    .unwrap()
+}
+
+fn unit(label: &str) -> Unit {
+    Unit::new(label).unwrap().unwrap()
+}
+
+/// The unit labels (what CSV keeps of a unit).
+fn labels(units: &[Option<Unit>]) -> Vec<Option<&str>> {
+    units.iter().map(|u| u.as_ref().map(Unit::label)).collect()
 }
 
 fn max_rel(a: &Frf, b: &Frf) -> f64 {
@@ -78,6 +100,16 @@ fn frf_csv_uff_round_trips() {
             let b = read_frf(&uff, Format::Auto, Default::default()).unwrap();
             assert_eq!(b.outputs(), a.outputs());
             assert_eq!(b.inputs(), a.inputs());
+            // CSV keeps the unit labels, UFF what CSV gave it.
+            let Data::Frf(d) = &d else { panic!("an FRF") };
+            assert_eq!(labels(d.output_units()), [Some("m/s"), None]);
+            assert_eq!(labels(d.input_units()), [Some("V"), Some("V"), Some("N")]);
+            assert_eq!(
+                (b.output_units(), b.input_units()),
+                (d.output_units(), d.input_units())
+            );
+            assert_eq!(b.pair_unit(0, 2).as_deref(), Some("m/s / N"));
+            assert_eq!(b.pair_unit(1, 0), None);
             let e = max_rel(&a, &b);
             assert!(e <= tol, "{enc:?}: {e}");
             let even = a.freqs_hz()[2] - a.freqs_hz()[1] == a.freqs_hz()[1] - a.freqs_hz()[0];
@@ -105,6 +137,35 @@ fn frf_csv_uff_round_trips() {
 }
 
 #[test]
+fn frf_units_round_trip_through_uff58_records_8_to_11() {
+    let a = sample_frf((1..40).map(|k| k as f64).collect());
+    for precision in [Precision::Single, Precision::Double] {
+        let records = frf_to_records(&a, precision);
+        // Record 9: the output's unit, record 10: the input's.
+        let ax = &records[2].axes;
+        assert_eq!((ax[1].data_type, ax[1].length_exp), (11, 1));
+        assert_eq!(
+            (ax[1].label.as_str(), ax[1].units.as_str()),
+            ("Velocity", "m/s")
+        );
+        assert_eq!((ax[2].label.as_str(), ax[2].units.as_str()), ("NONE", "N"));
+        assert_eq!(records[3].axes[1].units, "NONE");
+        for enc in [Encoding::Ascii, Encoding::Binary] {
+            let bytes = uff_bytes(&records, enc).unwrap();
+            let back = parse_uff(&bytes, Path::new("a.uff")).unwrap();
+            let b = frf_from_records(&back.records).unwrap();
+            assert_eq!(b.output_units(), a.output_units(), "{enc:?}");
+            assert_eq!(b.input_units(), a.input_units(), "{enc:?}");
+        }
+    }
+    // Two records of one output with other units are refused, naming the channel.
+    let mut records = frf_to_records(&a, Precision::Double);
+    records[1].axes[1].units = "mm/s".into();
+    let e = frf_from_records(&records).unwrap_err();
+    assert!(e.contains("`ldv_tip`") && e.contains("`mm/s`"), "{e}");
+}
+
+#[test]
 fn record_csv_uff_round_trip_is_exact_in_binary() {
     let x: Vec<Vec<f64>> = (0..3)
         .map(|c| {
@@ -114,9 +175,21 @@ fn record_csv_uff_round_trip_is_exact_in_binary() {
         })
         .collect();
     let names = vec!["shaker".to_string(), "piezo1".into(), "ldv".into()];
-    let r = TimeRecord::new(2048.0, 0.25, names, x).unwrap();
+    let r = TimeRecord::new(2048.0, 0.25, names, x)
+        .unwrap()
+        .with_units(vec![Some(unit("N")), None, Some(unit("m/s"))])
+        .unwrap();
     let csv = tmp("r.csv");
     avc_ident::record::write_record(&r, &csv, &[]).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(
+        text.starts_with("# unit.shaker=N\n# unit.ldv=m/s\n# fs_hz="),
+        "{text}"
+    );
+    assert_eq!(
+        read_record(&csv, Format::Csv, &RecordOptions::default()).unwrap(),
+        r
+    );
     let uff = tmp("r.uff");
     write_data(
         &Data::Record(r.clone()),

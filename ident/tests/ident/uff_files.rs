@@ -1,6 +1,11 @@
 //! The UFF reader on real instrument files (tests/data/uff, see its README).
 
-use avc_ident::uff::{read_uff, Abscissa, FunctionType, Ordinate, Precision};
+use avc_ident::uff::{
+    parse_uff, read_uff, record_from_records, record_to_records, uff_bytes, Abscissa, Encoding,
+    FunctionType, Ordinate, Precision,
+};
+use avc_ident::units::UffCodes;
+use std::path::Path;
 use std::path::PathBuf;
 
 fn data(name: &str) -> PathBuf {
@@ -94,4 +99,39 @@ fn mpstd_four_binary_records_with_crlf_quirk() {
         assert_eq!(r.axes[1].units, "m/s2");
     }
     assert_eq!(real(&f.records[0].ordinate)[0], 0.080_148_34_f32 as f64);
+}
+
+#[test]
+fn real_files_units_reach_the_record_and_are_written_back() {
+    let f = read_uff(&data("mpstd_trimmed.uff")).unwrap();
+    let r = record_from_records(&f.records).unwrap();
+    for u in r.units() {
+        let u = u.as_ref().expect("the accelerometers' unit");
+        assert_eq!((u.label(), u.quantity()), ("m/s2", Some("Acceleration")));
+        assert_eq!(
+            u.codes(),
+            UffCodes {
+                data_type: 12,
+                ..UffCodes::default()
+            }
+        );
+    }
+    // Written back: records 8-11 as the instrument wrote them, and the same record read again.
+    let written = record_to_records(&r, Precision::Single);
+    for (w, orig) in written.iter().zip(&f.records) {
+        assert_eq!(w.axes[1], orig.axes[1]);
+        assert_eq!((w.axes[0].data_type, w.axes[0].units.as_str()), (17, "s"));
+    }
+    for enc in [Encoding::Ascii, Encoding::Binary] {
+        let bytes = uff_bytes(&written, enc).unwrap();
+        let back = record_from_records(&parse_uff(&bytes, Path::new("b.uff")).unwrap().records);
+        assert_eq!(back.unwrap().units(), r.units(), "{enc:?}");
+    }
+    let mic = read_uff(&data("Sample_UFF58_ascii.uff")).unwrap();
+    let r = record_from_records(&mic.records).unwrap();
+    let u = r.units()[0].as_ref().unwrap();
+    assert_eq!(
+        (u.label(), u.quantity(), u.codes().data_type),
+        ("Pa", Some("Pressure"), 21)
+    );
 }
