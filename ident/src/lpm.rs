@@ -231,7 +231,8 @@ pub fn estimate_frf_lpm(
         h,
         None,
     )?
-    .with_std(std)?;
+    .with_std(std)?
+    .with_units(rec.units_of(responses), rec.units_of(excitations))?;
     Ok(LpmEstimate {
         frf,
         relative_noise: noise,

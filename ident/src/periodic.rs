@@ -222,7 +222,8 @@ pub fn estimate_frf_periodic(
         h,
         None,
     )?
-    .with_std(std)?;
+    .with_std(std)?
+    .with_units(rec.units_of(responses), rec.units_of(excitations))?;
     Ok(PeriodicEstimate {
         frf,
         periods: np,

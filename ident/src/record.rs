@@ -11,6 +11,7 @@
 //! - `k`: an integer sample index (consecutive, increasing by one), with the rate given by a
 //!   `# fs_hz=...` comment; the start time is `k_first / fs`.
 //!
+//! A `# unit.<channel>=<unit>` comment gives a channel's unit ([`crate::units`]; none: unknown).
 //! The remaining columns are channels, named with letters, digits, `_` and `-`. Every sample must
 //! be finite, except in a record *with gaps* ([`TimeRecord::with_gaps`], [`parse_record_with_gaps`]:
 //! a recorded lab run or a faulted simulation), where `NaN` marks a missing sample (a sensor
@@ -170,6 +171,18 @@ impl TimeRecord {
     /// The unit of every channel, in the order of [`names`](Self::names).
     pub fn units(&self) -> &[Option<Unit>] {
         &self.units
+    }
+
+    /// The units of the named channels (`None` for a channel not in the record): an FRF
+    /// estimated from the record gets its responses' and excitations' units.
+    pub fn units_of(&self, names: &[&str]) -> Vec<Option<Unit>> {
+        names
+            .iter()
+            .map(|n| {
+                let i = self.names.iter().position(|x| x == n)?;
+                self.units[i].clone()
+            })
+            .collect()
     }
 
     /// Sample rate in Hz.

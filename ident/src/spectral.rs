@@ -633,7 +633,8 @@ pub fn estimate_frf(
         owned(excitations),
         h,
         Some(cs.coherence(&x, &y)),
-    )?;
+    )?
+    .with_units(rec.units_of(responses), rec.units_of(excitations))?;
     let independent_averages = welch.independent_averages(cs.averages());
     let std = welch_std(&cs, &x, &y, &multiple_coherence, independent_averages);
     Ok(FrfEstimate {

@@ -12,9 +12,12 @@
 //! `output_unit` / `input_unit` for an FRF's); the quantity and the UFF codes are not written.
 //! Files without these lines read with every unit unknown.
 
-/// UFF dataset 58, records 8–11, fields 1–4: the specific data type (0 unknown, 1 general,
-/// 8 displacement, 11 velocity, 12 acceleration, 13 excitation force, 15 pressure, 17 time,
-/// 18 frequency, ...) and the exponents of length, force and temperature of the unit.
+/// UFF dataset 58, records 8–11 (`Format(I10,3I5,2(1X,20A1))`), fields 1–4: the specific data
+/// type (0 unknown, 1 general, 2 stress, 3 strain, 5 temperature, 6 heat flux, 8 displacement,
+/// 9 reaction force, 11 velocity, 12 acceleration, 13 excitation force, 15 pressure, 16 mass,
+/// 17 time, 18 frequency, 19 rpm, 20 order; writers use others, e.g. 21 for sound pressure) and
+/// the length, force and temperature exponents (which the specification asks for with data
+/// type 1, general, only). Fields 5 and 6 are the quantity and the label of [`Unit`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct UffCodes {
     pub data_type: i32,

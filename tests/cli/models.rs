@@ -157,3 +157,53 @@ fn bad_models_fail_with_one_line_naming_file_and_field() {
         &["missing.json"],
     );
 }
+
+#[test]
+fn inspect_prints_the_units_of_measurement_files() {
+    let mpstd = root().join("ident/tests/data/uff/mpstd_trimmed.uff");
+    let out = crate::common::assert_ran(&avc(&["inspect", mpstd.to_str().unwrap()]));
+    assert!(
+        out.contains("4 channels, 2000 samples at 3200 Hz")
+            && out.contains("1Z (m/s2, Acceleration), 2Z (m/s2, Acceleration)"),
+        "{out}"
+    );
+    // Through CSV (the unit label kept in `# unit.` comments) and back to UFF.
+    let d = scratch("inspect_units");
+    let (csv, uff) = (d.join("acc.csv"), d.join("acc.uff"));
+    for (from, to) in [(&mpstd, &csv), (&csv, &uff)] {
+        let _ = std::fs::remove_file(to);
+        crate::common::assert_ran(&avc(&[
+            "convert",
+            from.to_str().unwrap(),
+            to.to_str().unwrap(),
+        ]));
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(
+        text.starts_with("# unit.1Z=m/s2\n# unit.2Z=m/s2\n"),
+        "{text:.80}"
+    );
+    let json = crate::common::assert_ran(&avc(&["inspect", uff.to_str().unwrap(), "--json"]));
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["kind"], "record");
+    assert_eq!(v["channels"][3]["name"], "1Z_2");
+    assert_eq!(v["channels"][3]["unit"], "m/s2");
+    // A file from before units: every unit not known.
+    let old = root().join("datasets/rig/plant_frf.csv");
+    let out = crate::common::assert_ran(&avc(&["inspect", old.to_str().unwrap()]));
+    assert!(
+        out.contains("FRF, 1 outputs x 3 inputs, 2000 lines")
+            && out.contains("outputs    ldv (unit not known)"),
+        "{out}"
+    );
+    // A unit comment naming no channel: one line, exit 2.
+    let bad = write(
+        &d,
+        "bad.csv",
+        "# unit.acc=m/s2\n# fs_hz=10\ntime_s,ldv\n0,1\n0.1,2\n",
+    );
+    assert_refused(
+        &avc(&["inspect", bad.to_str().unwrap()]),
+        &["bad.csv:1:1", "no channel `acc`"],
+    );
+}

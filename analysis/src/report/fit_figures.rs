@@ -3,7 +3,9 @@
 //! column per output/input pair (`fit_frf`); the coherence of every pair when the FRF has it
 //! (`fit_coherence`); the singular values with the chosen order (`singular_values`, when
 //! given). The model's response is evaluated on the measured lines for the channels the FRF
-//! and the model share by name.
+//! and the model share by name. The magnitude axis carries the FRF's unit when every pair has
+//! the same known one (`|H| (dB re 1 m/s / V)`), else the pairs' titles carry theirs
+//! (`ldv / shaker (m/s / N)`) and the axis is `Magnitude (dB)`.
 
 use super::save::{save_figures, ReportError};
 use crate::figures::{
@@ -43,13 +45,26 @@ pub fn write_fit_figures(
         None => None,
     };
     let index = |names: &[String], n: &str| names.iter().position(|x| x == n);
+    let pair_units: Vec<Option<String>> = (0..p * m).map(|k| frf.pair_unit(k / m, k % m)).collect();
+    let common = pair_units
+        .iter()
+        .all(|u| u.is_some() && *u == pair_units[0])
+        .then(|| pair_units[0].clone())
+        .flatten();
+    let magnitude_label = match &common {
+        Some(u) => format!("|H| (dB re 1 {u})"),
+        None => "Magnitude (dB)".to_string(),
+    };
     let mut titles = Vec::new();
     let mut measured = Vec::new();
     let mut modelled = Vec::new();
     for i in 0..p {
         for j in 0..m {
             let (y, u) = (&frf.outputs()[i], &frf.inputs()[j]);
-            titles.push(format!("{y} / {u}"));
+            titles.push(match (&common, &pair_units[i * m + j]) {
+                (None, Some(unit)) => format!("{y} / {u} ({unit})"),
+                _ => format!("{y} / {u}"),
+            });
             measured.push(
                 frf.h()
                     .iter()
@@ -95,7 +110,7 @@ pub fn write_fit_figures(
     let title = |what_: &str| format!("{what_}: {}", what.source);
     let mut figs = vec![(
         "fit_frf",
-        frf_figure(&title("measured vs model FRF"), "Magnitude (dB)", &panels),
+        frf_figure(&title("measured vs model FRF"), &magnitude_label, &panels),
     )];
     if let Some(coh) = frf.coherence() {
         let lines: Vec<Vec<f64>> = (0..p * m)

@@ -53,3 +53,63 @@ fn simulated_scenarios_are_recognised_by_name_and_band() {
     short.runs[0].1 = record(100);
     assert_eq!(default_window(&short), None);
 }
+
+#[test]
+fn fit_figure_magnitude_axis_carries_the_frf_units() {
+    use avc_ident::frf::Frf;
+    use avc_ident::units::Unit;
+    use faer::Mat;
+    use num_complex::Complex64;
+    let freqs: Vec<f64> = (1..200).map(|k| k as f64).collect();
+    let h = freqs
+        .iter()
+        .map(|&f| {
+            Mat::from_fn(1, 2, |_, j| {
+                let s = Complex64::new(0.0, f);
+                (1.0 + j as f64) / (s * s + 2.0 * s + 2500.0)
+            })
+        })
+        .collect();
+    let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let frf = Frf::new(
+        freqs,
+        names(&["ldv"]),
+        names(&["piezo1", "shaker"]),
+        h,
+        None,
+    )
+    .unwrap();
+    let unit = |s: &str| Unit::new(s).unwrap();
+    let dir = std::env::temp_dir().join(format!("avc_fit_units_{}", std::process::id()));
+    let svg = |frf: &Frf, case: &str| {
+        let what = FitInputs {
+            model: None,
+            singular_values: None,
+            source: "test",
+        };
+        let out = dir.join(case);
+        std::fs::create_dir_all(&out).unwrap();
+        write_fit_figures(frf, &what, &out).unwrap();
+        std::fs::read_to_string(out.join("fit_frf.svg")).unwrap()
+    };
+    // Units not known: the old label.
+    let plain = svg(&frf, "plain");
+    assert!(plain.contains("Magnitude (dB)") && !plain.contains("|H|"));
+    // One unit for every pair: on the axis.
+    let same = frf
+        .clone()
+        .with_units(vec![unit("m/s")], vec![unit("V"), unit("V")])
+        .unwrap();
+    let text = svg(&same, "same");
+    assert!(
+        text.contains("|H| (dB re 1 m/s / V)"),
+        "no unit on the axis"
+    );
+    // Different units: in the panel titles.
+    let mixed = frf
+        .with_units(vec![unit("m/s")], vec![unit("V"), unit("N")])
+        .unwrap();
+    let text = svg(&mixed, "mixed");
+    assert!(text.contains("Magnitude (dB)") && text.contains("ldv / shaker (m/s / N)"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -13,7 +13,9 @@
 //! response itself must be finite. `.std` is the standard deviation of the complex estimate,
 //! `sqrt(E|H^ - E H^|^2)` in the response's units (from [`crate::lpm`] or
 //! [`crate::spectral::welch_std`]); it must be `>= 0` or `inf` (a line with no information).
-//! [`frf_to_csv`] writes the re/im form with shortest round-trip decimals.
+//! [`frf_to_csv`] writes the re/im form with shortest round-trip decimals. Units
+//! ([`crate::units`]): `# output_unit.<y>=<unit>` and `# input_unit.<u>=<unit>` comments, one
+//! per channel whose unit is known; files without them read with every unit unknown.
 
 use crate::fsio::WriteError;
 use crate::table::{push_f64, Delimiter, Table, TableError};

@@ -3,12 +3,13 @@
 //! agree to 1e-9), or `--fs` when the file has none; the start time is `wf_start_offset`
 //! (0 without). A channel is named by its TDMS name made a valid channel name, or by
 //! `<group>_<channel>` when two groups hold the same name (what `group/channel` on the command
-//! line resolves to).
+//! line resolves to). A channel's `unit_string` is its unit.
 
 use super::{Property, TdmsChannel, TdmsFile};
 use crate::import::RecordOptions;
 use crate::names::{channel_name, unique_names};
 use crate::record::TimeRecord;
+use crate::units::Unit;
 
 fn number(c: &TdmsChannel, name: &str) -> Option<f64> {
     match c.property(name)? {
@@ -81,11 +82,20 @@ pub fn record_from_tdms(f: &TdmsFile, opts: &RecordOptions) -> Result<TimeRecord
             })
         })
         .collect();
+    let units = chosen
+        .iter()
+        .map(|c| {
+            Unit::new(c.unit().unwrap_or(""))
+                .map_err(|e| format!("channel `{}/{}`: {e}", c.group, c.name))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
     TimeRecord::new(
         fs_hz,
         t0,
         unique_names(names),
         chosen.iter().map(|c| c.values.clone()).collect(),
     )
+    .map_err(|e| e.to_string())?
+    .with_units(units)
     .map_err(|e| e.to_string())
 }

@@ -64,6 +64,30 @@ fn nptdms_file_in_two_segments_with_skipped_channels() {
     let r = record_from_tdms(&f, &Default::default()).unwrap();
     assert_eq!(r.names(), ["shaker", "ldv", "acc"]);
     assert_eq!(r.fs_hz(), 2048.0);
+    // `unit_string` is the channel's unit, and an FRF estimated from the record carries it.
+    let labels: Vec<&str> = r
+        .units()
+        .iter()
+        .map(|u| u.as_ref().unwrap().label())
+        .collect();
+    assert_eq!(labels, ["N", "m/s", "m/s^2"]);
+    let config = crate::spectral::WelchConfig {
+        nperseg: 256,
+        overlap: crate::spectral::Overlap::Fraction(0.5),
+        window: crate::window::Window::Hann,
+        detrend: crate::spectral::Detrend::Constant,
+    };
+    let est = crate::spectral::estimate_frf(
+        &r,
+        &["shaker"],
+        &["ldv", "acc"],
+        &config,
+        crate::spectral::Estimator::H1,
+        None,
+        None,
+    )
+    .unwrap();
+    assert_eq!(est.frf.pair_unit(1, 0).as_deref(), Some("m/s^2 / N"));
 }
 
 #[test]
