@@ -1,5 +1,6 @@
 //! MATLAB v7.3 (HDF5) records through `avc frf`: the H1 of a numeric matrix with a time column
-//! equals scipy's on the same file (h5py); malformed v7.3 files exit 2 without output.
+//! equals scipy's on the same file (h5py); a dSPACE struct array gives the FRF of its v5 twin;
+//! malformed v7.3 files exit 2 without output.
 
 use crate::common::{arg, assert_ran, assert_refused, avc, h1_difference, root, scratch};
 use std::path::PathBuf;
@@ -70,4 +71,45 @@ fn malformed_v73_files_exit_2_without_output() {
             "{name}: output touched"
         );
     }
+}
+
+#[test]
+fn dspace_v73_struct_array_gives_the_v5_frf_and_a_bad_one_exits_2() {
+    let dir = scratch("mat_v73", "dspace");
+    let frf = |input: &str, out: &PathBuf| {
+        avc(&[
+            "frf",
+            "--input",
+            arg(&mat(input)),
+            "--variable",
+            "run",
+            "--excitation",
+            "piezo1",
+            "--response",
+            "ldv",
+            "--nperseg",
+            "64",
+            "-o",
+            arg(out),
+        ])
+    };
+    let (v5, v73) = (dir.join("v5.csv"), dir.join("v73.csv"));
+    assert_ran(&frf("dspace_run.mat", &v5));
+    assert_ran(&frf("dspace_v73.mat", &v73));
+    // Equal but for the input named in the first comment line.
+    let text = std::fs::read_to_string(&v73).unwrap();
+    let body = |t: &str| t.split_once('\n').unwrap().1.to_string();
+    assert_eq!(body(&text), body(&std::fs::read_to_string(&v5).unwrap()));
+    assert!(
+        text.contains("# output_unit.ldv=V\n# input_unit.piezo1=V\n"),
+        "{text:.300}"
+    );
+    let out = dir.join("bad.csv");
+    std::fs::write(&out, b"earlier").unwrap();
+    let run = frf("dspace_v73_bad.mat", &out);
+    assert_refused(
+        &run,
+        &["dspace_v73_bad.mat", "struct array `Y`", "field `Data` 2"],
+    );
+    assert_eq!(std::fs::read(&out).unwrap(), b"earlier", "output touched");
 }

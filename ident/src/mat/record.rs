@@ -3,7 +3,9 @@
 //! dSPACE layout: a 1x1 struct with fields `X` and `Y`; `X(1).Data` is the time vector (uniform,
 //! within [`TIME_TOLERANCE`](crate::record::TIME_TOLERANCE) sample periods), `Y(k).Name` and
 //! `Y(k).Data` the signals, of the time vector's length. A signal name is its last `/`-separated
-//! component (`Model Root/Plant/ldv` -> `ldv`), made a valid channel name.
+//! component (`Model Root/Plant/ldv` -> `ldv`), made a valid channel name; `Y(k).Unit`, when
+//! text, the signal's unit. The same layout read from a v5 file or from a v7.3 file (whose
+//! struct arrays `super::v73` reads into the same values).
 //!
 //! Numeric matrix (e.g. DaISy data): samples along the longer dimension, one channel per column
 //! named `col<k>` (1-based column of the file). The sample rate is given, or derived from a
@@ -13,6 +15,7 @@ use super::{MatFile, MatValue};
 use crate::import::RecordOptions;
 use crate::names::{channel_name, unique_names};
 use crate::record::{TimeRecord, TIME_TOLERANCE};
+use crate::units::Unit;
 
 /// A real numeric vector (any orientation), or why not.
 fn vector<'a>(v: &'a MatValue, what: &str) -> Result<&'a [f64], String> {
@@ -73,6 +76,7 @@ fn dspace(v: &MatValue, var: &str) -> Result<TimeRecord, String> {
     };
     let mut names = Vec::with_capacity(count);
     let mut data = Vec::with_capacity(count);
+    let mut units = Vec::with_capacity(count);
     for k in 0..count {
         let what = format!("{var}.Y({})", k + 1);
         let name = y
@@ -93,8 +97,12 @@ fn dspace(v: &MatValue, var: &str) -> Result<TimeRecord, String> {
         }
         names.push(channel_name(name.rsplit('/').next().unwrap_or(name)));
         data.push(d.to_vec());
+        let unit = y.field(k, "Unit").and_then(MatValue::as_text).unwrap_or("");
+        units.push(Unit::new(unit).map_err(|e| format!("{what}.Unit: {e}"))?);
     }
-    TimeRecord::new(fs, t[0], unique_names(names), data).map_err(|e| e.to_string())
+    TimeRecord::new(fs, t[0], unique_names(names), data)
+        .and_then(|r| r.with_units(units))
+        .map_err(|e| e.to_string())
 }
 
 /// The record of a 2-D numeric matrix.

@@ -5,14 +5,21 @@
 //! A numeric array (`double`, `single`, `int8` ... `uint64`) is a dataset whose HDF5 shape is
 //! the MATLAB dimensions reversed (an `n x c` matrix is stored `c x n`), so the row-major HDF5
 //! data are the column-major MATLAB data; `char` arrays are `uint16` code units. A 1 x 1
-//! `struct` is a group with one member per field. Complex arrays (compound `real`/`imag`),
-//! struct arrays and cells (object references into `#refs#`) are reported as
-//! [`MatValue::Unsupported`], with the class code of v5 (`mxCELL` 1, `mxSTRUCT` 2, else 0).
+//! `struct` is a group with one member per field. A struct array (e.g. dSPACE's `Y(k)`) is a
+//! group whose fields are datasets of HDF5 object references, shaped as the struct array
+//! (dimensions reversed, so element `k` in storage order is MATLAB's linear index `k`), each
+//! pointing to that element's value in the root group `#refs#` (a dataset, or a group for a
+//! struct); it is read into the same [`MatValue::Struct`] as a v5 struct array, so the record
+//! layouts of [`super::record`] serve both versions. Every field of a struct array must hold
+//! one reference per element, each to an object of `#refs#`, or the file is refused. Complex
+//! arrays (compound `real`/`imag`) and cells (object references with `MATLAB_class` `cell`)
+//! are reported as [`MatValue::Unsupported`], with the class code of v5 (`mxCELL` 1,
+//! `mxSTRUCT` 2, else 0).
 
 use super::{MatError, MatFile, MatValue, NumericClass};
 use hdf5_reader::error::Error as H5Error;
 use hdf5_reader::group::Group;
-use hdf5_reader::{Dataset, Hdf5File};
+use hdf5_reader::{Dataset, Datatype, Hdf5File, ReferenceType};
 use std::path::Path;
 
 /// Largest decoded size of one variable (1 GiB), as for compressed v5 variables.
@@ -62,7 +69,8 @@ pub fn parse_v73(bytes: &[u8], path: &Path) -> Result<MatFile, MatError> {
     };
     let file = Hdf5File::from_bytes_with_options(bytes, options).map_err(|e| bad(e.to_string()))?;
     let root = file.root_group().map_err(|e| bad(e.to_string()))?;
-    let variables = members(&root, 0).map_err(|e| bad(e.to_string()))?;
+    let reader = Reader::new(&root).map_err(bad)?;
+    let variables = reader.members(&root, 0).map_err(bad)?;
     Ok(MatFile {
         variables: variables
             .into_iter()
@@ -80,29 +88,146 @@ fn matlab_class(attrs: &[hdf5_reader::Attribute]) -> String {
         .unwrap_or_default()
 }
 
-/// The members of a group as MAT variables (or struct fields), datasets and groups by name.
-fn members(g: &Group, depth: usize) -> Result<Vec<(String, MatValue)>, H5Error> {
-    let (groups, datasets) = g.members()?;
-    let mut out = Vec::with_capacity(groups.len() + datasets.len());
-    for d in &datasets {
-        out.push((d.name().to_string(), dataset(d)?));
+fn h5(e: H5Error) -> String {
+    e.to_string()
+}
+
+/// Whether a dataset is a field of a struct array: object references, not a cell.
+fn is_reference_field(d: &Dataset) -> bool {
+    matches!(
+        d.dtype(),
+        Datatype::Reference {
+            ref_type: ReferenceType::Object,
+            ..
+        }
+    ) && matlab_class(&d.attributes()) != "cell"
+}
+
+/// The file addresses a dataset of object references holds, in storage order.
+fn references(d: &Dataset) -> Result<Vec<u64>, String> {
+    let Datatype::Reference { size, .. } = d.dtype() else {
+        return Err(format!("`{}` does not hold object references", d.name()));
+    };
+    let raw = d.read_raw_bytes().map_err(h5)?;
+    let size = u8::try_from(*size).map_err(|_| format!("`{}`: reference size {size}", d.name()))?;
+    hdf5_reader::reference::read_object_references(&raw, size).map_err(h5)
+}
+
+/// Reads groups and datasets into [`MatValue`]s, resolving object references through the
+/// members of `#refs#`.
+struct Reader {
+    ref_datasets: Vec<Dataset>,
+    ref_groups: Vec<Group>,
+}
+
+impl Reader {
+    fn new(root: &Group) -> Result<Reader, String> {
+        let (groups, _) = root.member_names().map_err(h5)?;
+        let (ref_groups, ref_datasets) = if groups.iter().any(|g| g == "#refs#") {
+            root.group("#refs#").and_then(|g| g.members()).map_err(h5)?
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        Ok(Reader {
+            ref_datasets,
+            ref_groups,
+        })
     }
-    for sub in &groups {
-        let class = matlab_class(&sub.attributes()?);
-        let value = if class == "struct" && depth < MAX_DEPTH {
-            let fields = members(sub, depth + 1)?;
+
+    /// The members of a group as MAT variables (or struct fields), datasets and groups by name.
+    fn members(&self, g: &Group, depth: usize) -> Result<Vec<(String, MatValue)>, String> {
+        let (groups, datasets) = g.members().map_err(h5)?;
+        let mut out = Vec::with_capacity(groups.len() + datasets.len());
+        for d in &datasets {
+            out.push((d.name().to_string(), dataset(d).map_err(h5)?));
+        }
+        for sub in &groups {
+            out.push((sub.name().to_string(), self.group(sub, depth)?));
+        }
+        Ok(out)
+    }
+
+    /// A group: a struct (1 x 1, or an array when its fields are references), else unsupported.
+    fn group(&self, g: &Group, depth: usize) -> Result<MatValue, String> {
+        if matlab_class(&g.attributes().map_err(h5)?) != "struct" {
+            return Ok(MatValue::Unsupported { class: 2 });
+        }
+        if depth >= MAX_DEPTH {
+            return Err(format!(
+                "`{}`: structs nested deeper than {MAX_DEPTH} levels",
+                g.name()
+            ));
+        }
+        let (groups, datasets) = g.members().map_err(h5)?;
+        if !datasets.iter().any(is_reference_field) {
+            let fields = self.members(g, depth + 1)?;
             let (names, values): (Vec<String>, Vec<MatValue>) = fields.into_iter().unzip();
-            MatValue::Struct {
+            return Ok(MatValue::Struct {
                 dims: vec![1, 1],
                 fields: names,
                 elements: vec![values],
+            });
+        }
+        let name = g.name();
+        if let Some(other) = groups
+            .iter()
+            .map(|s| s.name())
+            .chain(
+                datasets
+                    .iter()
+                    .filter(|d| !is_reference_field(d))
+                    .map(|d| d.name()),
+            )
+            .next()
+        {
+            return Err(format!(
+                "struct array `{name}`: field `{other}` is not a dataset of object references"
+            ));
+        }
+        let dims: Vec<usize> = datasets[0]
+            .shape()
+            .iter()
+            .rev()
+            .map(|&n| n as usize)
+            .collect();
+        let count: usize = dims.iter().product();
+        let mut elements: Vec<Vec<MatValue>> = (0..count).map(|_| Vec::new()).collect();
+        let mut fields = Vec::with_capacity(datasets.len());
+        for d in &datasets {
+            let refs = references(d)?;
+            if refs.len() != count {
+                return Err(format!(
+                    "struct array `{name}`: field `{}` holds {} references, field `{}` {count} (one per element expected)",
+                    d.name(),
+                    refs.len(),
+                    datasets[0].name()
+                ));
             }
-        } else {
-            MatValue::Unsupported { class: 2 }
-        };
-        out.push((sub.name().to_string(), value));
+            for (k, &addr) in refs.iter().enumerate() {
+                let what = format!("{name}({}).{}", k + 1, d.name());
+                elements[k].push(self.target(addr, depth + 1, &what)?);
+            }
+            fields.push(d.name().to_string());
+        }
+        Ok(MatValue::Struct {
+            dims,
+            fields,
+            elements,
+        })
     }
-    Ok(out)
+
+    /// The value an object reference points to, in `#refs#`.
+    fn target(&self, addr: u64, depth: usize, what: &str) -> Result<MatValue, String> {
+        if let Some(d) = self.ref_datasets.iter().find(|d| d.address() == addr) {
+            return dataset(d).map_err(h5);
+        }
+        if let Some(g) = self.ref_groups.iter().find(|g| g.address() == addr) {
+            return self.group(g, depth);
+        }
+        Err(format!(
+            "{what}: the object reference (address {addr:#x}) points to no member of `#refs#`"
+        ))
+    }
 }
 
 fn dataset(d: &Dataset) -> Result<MatValue, H5Error> {

@@ -258,6 +258,48 @@ fn daisy_matrix_and_dspace_struct() {
     assert!((d.fs_hz() - 2000.0).abs() < 1e-6, "{}", d.fs_hz());
     assert_eq!(d.len(), 200);
     assert_eq!(d.channels()[2][0], -1.0);
+    assert_eq!(labels(d.units()), [Some("V"); 3]);
+}
+
+#[test]
+fn dspace_struct_array_reads_the_same_from_v73_as_from_v5() {
+    let v5 = read_record(
+        &data("mat/dspace_run.mat"),
+        Format::Mat,
+        &Default::default(),
+    )
+    .unwrap();
+    let v73 = data("mat/dspace_v73.mat");
+    assert_eq!(
+        read_record(&v73, Format::Mat, &Default::default()).unwrap(),
+        v5
+    );
+    // The same selection flags: the variable by name, a missing one named.
+    let named = RecordOptions {
+        variable: Some("run".into()),
+        ..RecordOptions::default()
+    };
+    assert_eq!(read_record(&v73, Format::Auto, &named).unwrap(), v5);
+    let missing = RecordOptions {
+        variable: Some("walk".into()),
+        ..RecordOptions::default()
+    };
+    let e = read_record(&v73, Format::Auto, &missing)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no variable `walk`") && e.contains("run"), "{e}");
+    // A struct array whose fields disagree in length is refused, naming the field.
+    let e = read_record(
+        &data("mat/dspace_v73_bad.mat"),
+        Format::Mat,
+        &Default::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("struct array `Y`") && e.contains("field `Data` 2"),
+        "{e}"
+    );
 }
 
 fn scipy_corners() -> [f64; 2] {
