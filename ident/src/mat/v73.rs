@@ -109,8 +109,7 @@ fn references(d: &Dataset) -> Result<Vec<u64>, String> {
         return Err(format!("`{}` does not hold object references", d.name()));
     };
     let raw = d.read_raw_bytes().map_err(h5)?;
-    let size = u8::try_from(*size).map_err(|_| format!("`{}`: reference size {size}", d.name()))?;
-    hdf5_reader::reference::read_object_references(&raw, size).map_err(h5)
+    hdf5_reader::reference::read_object_references(&raw, *size).map_err(h5)
 }
 
 /// Reads groups and datasets into [`MatValue`]s, resolving object references through the
