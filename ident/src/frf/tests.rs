@@ -188,7 +188,7 @@ fn units_round_trip_in_comments_and_old_files_have_none() {
     let s = b
         .select(&["shaker", "piezo1"], &["ldv"])
         .unwrap()
-        .band(0.1, 0.3)
+        .band(crate::band::Band::new(0.1, 0.3).unwrap())
         .unwrap();
     assert_eq!(s.input_units(), [unit("N"), unit("V")]);
     assert_eq!(s.pair_unit(0, 0).as_deref(), Some("m/s / N"));

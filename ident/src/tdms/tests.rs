@@ -83,8 +83,7 @@ fn nptdms_file_in_two_segments_with_skipped_channels() {
         &["ldv", "acc"],
         &config,
         crate::spectral::Estimator::H1,
-        None,
-        None,
+        crate::band::Band::ALL,
     )
     .unwrap();
     assert_eq!(est.frf.pair_unit(1, 0).as_deref(), Some("m/s^2 / N"));
