@@ -4,7 +4,7 @@
 //! (Golub & Van Loan, Alg. 7.4.2). Then `G(x) = D + (C Q) (xI - H)^-1 (Q^T B)`, and each
 //! point needs only an O(n^2) Hessenberg elimination with partial pivoting.
 
-use faer::Mat;
+use faer::{Mat, MatMut};
 use num_complex::Complex64;
 
 /// The matrices `(A, B, C, D)` of a state-space model `x' = A x + B u`, `y = C x + D u` (the
@@ -85,20 +85,48 @@ impl Resolvent {
 
     /// `D + C (xI - A)^-1 B`, or `None` if `xI - A` is singular.
     pub fn eval(&self, x: Complex64) -> Option<Mat<Complex64>> {
+        let mut g = Mat::zeros(self.cq.nrows(), self.qtb.ncols());
+        self.eval_into(x, &mut self.scratch(), g.as_mut())
+            .then_some(g)
+    }
+
+    /// Working storage for [`Resolvent::eval_into`], reusable across points.
+    pub fn scratch(&self) -> ResolventScratch {
+        let n = self.h.nrows();
+        ResolventScratch {
+            mtx: Mat::zeros(n, n),
+            y: Mat::zeros(n, self.qtb.ncols()),
+        }
+    }
+
+    /// [`Resolvent::eval`] into `g` (`p x m`) without allocating; `false` (and `g` unspecified)
+    /// if `xI - A` is singular or the result is not finite. Gaussian elimination of the
+    /// Hessenberg `xI - H` with partial pivoting between the two rows it touches per column.
+    pub fn eval_into(
+        &self,
+        x: Complex64,
+        scratch: &mut ResolventScratch,
+        mut g: MatMut<'_, Complex64>,
+    ) -> bool {
         let n = self.h.nrows();
         let m = self.qtb.ncols();
         let p = self.cq.nrows();
-        let mut mtx = Mat::<Complex64>::from_fn(n, n, |i, j| {
-            let v = Complex64::new(-self.h[(i, j)], 0.0);
-            if i == j {
-                v + x
-            } else {
-                v
+        let ResolventScratch { mtx, y } = scratch;
+        for j in 0..n {
+            for i in 0..n {
+                let v = Complex64::new(-self.h[(i, j)], 0.0);
+                mtx[(i, j)] = if i == j { v + x } else { v };
             }
-        });
-        let mut y = Mat::<Complex64>::from_fn(n, m, |i, j| Complex64::new(self.qtb[(i, j)], 0.0));
+        }
+        for j in 0..m {
+            for i in 0..n {
+                y[(i, j)] = Complex64::new(self.qtb[(i, j)], 0.0);
+            }
+        }
+        let zero = Complex64::new(0.0, 0.0);
         for k in 0..n {
-            if k + 1 < n && mtx[(k + 1, k)].norm() > mtx[(k, k)].norm() {
+            // |a| > |b| compared squared: the same pivots without a hypot per comparison.
+            if k + 1 < n && mtx[(k + 1, k)].norm_sqr() > mtx[(k, k)].norm_sqr() {
                 for j in k..n {
                     let t = mtx[(k, j)];
                     mtx[(k, j)] = mtx[(k + 1, j)];
@@ -111,12 +139,12 @@ impl Resolvent {
                 }
             }
             let piv = mtx[(k, k)];
-            if piv.norm() == 0.0 || !piv.is_finite() {
-                return None;
+            if piv == zero || !piv.is_finite() {
+                return false;
             }
             if k + 1 < n {
                 let l = mtx[(k + 1, k)] / piv;
-                if l.norm() != 0.0 {
+                if l != zero {
                     for j in k + 1..n {
                         let t = mtx[(k, j)];
                         mtx[(k + 1, j)] -= l * t;
@@ -137,17 +165,24 @@ impl Resolvent {
                 y[(k, j)] = s / mtx[(k, k)];
             }
         }
-        let g = Mat::<Complex64>::from_fn(p, m, |i, j| {
-            let mut s = Complex64::new(self.d[(i, j)], 0.0);
-            for k in 0..n {
-                s += self.cq[(i, k)] * y[(k, j)];
+        let mut finite = true;
+        for j in 0..m {
+            for i in 0..p {
+                let mut s = Complex64::new(self.d[(i, j)], 0.0);
+                for k in 0..n {
+                    s += self.cq[(i, k)] * y[(k, j)];
+                }
+                finite &= s.is_finite();
+                g[(i, j)] = s;
             }
-            s
-        });
-        if g.col_iter().all(|c| c.iter().all(|z| z.is_finite())) {
-            Some(g)
-        } else {
-            None
         }
+        finite
     }
+}
+
+/// Working storage of [`Resolvent::eval_into`] (`xI - H` and the right-hand sides), made by
+/// [`Resolvent::scratch`].
+pub struct ResolventScratch {
+    mtx: Mat<Complex64>,
+    y: Mat<Complex64>,
 }

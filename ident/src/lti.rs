@@ -405,6 +405,7 @@ impl StateSpace {
     /// Fails with [`LtiError::Singular`] when a frequency hits a pole exactly.
     pub fn freqresp(&self, freqs_hz: &[f64]) -> Result<Vec<Mat<Complex64>>, LtiError> {
         let resolvent = crate::freqresp::Resolvent::new(self);
+        let mut scratch = resolvent.scratch();
         freqs_hz
             .iter()
             .map(|&f| {
@@ -412,9 +413,14 @@ impl StateSpace {
                     Domain::Continuous => Complex64::new(0.0, 2.0 * PI * f),
                     Domain::Discrete { ts } => Complex64::from_polar(1.0, 2.0 * PI * f * ts),
                 };
-                resolvent.eval(x).ok_or_else(|| {
-                    LtiError::Singular(format!("frequency {f} Hz coincides with a pole"))
-                })
+                let mut g = Mat::zeros(self.c.nrows(), self.b.ncols());
+                if resolvent.eval_into(x, &mut scratch, g.as_mut()) {
+                    Ok(g)
+                } else {
+                    Err(LtiError::Singular(format!(
+                        "frequency {f} Hz coincides with a pole"
+                    )))
+                }
             })
             .collect()
     }

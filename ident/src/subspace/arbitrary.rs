@@ -26,29 +26,48 @@ pub struct Subspace {
     pub floor: f64,
 }
 
-/// `w_k z_k^i` for `i < q`, row-major by i (`q x N`).
-fn weighted_powers(z: &[Complex64], data: &FrfData, q: usize) -> Vec<Complex64> {
-    let nl = z.len();
-    let mut zp = vec![Complex64::new(0.0, 0.0); q * nl];
-    for (k, &zk) in z.iter().enumerate() {
-        let mut acc = Complex64::new(data.weight(k), 0.0);
+/// The real-form blocks of line k in rows `2k` (real part) and `2k + 1` (imaginary part):
+/// `v[., i] = w_k z_k^i` for `i < q_w` (`2N x q_w`) and `tg[., j q p + i p + r] = w_k z_k^i
+/// G_k[r, j]` for `i < q` (`2N x m q p`), the powers by repeated multiplication.
+fn fill_data(
+    z: &[Complex64],
+    data: &FrfData,
+    q: usize,
+    mut v: faer::MatMut<'_, f64>,
+    mut tg: faer::MatMut<'_, f64>,
+) {
+    let (m, p) = (data.ninputs(), data.noutputs());
+    let (qw, qp) = (v.ncols(), q * p);
+    for (k, (&zk, gk)) in z.iter().zip(data.g).enumerate() {
+        let (re, im) = (2 * k, 2 * k + 1);
+        let mut zi = Complex64::new(data.weight(k), 0.0);
         for i in 0..q {
-            zp[i * nl + k] = acc;
-            acc *= zk;
+            if i < qw {
+                v[(re, i)] = zi.re;
+                v[(im, i)] = zi.im;
+            }
+            for j in 0..m {
+                for r in 0..p {
+                    let e = zi * gk[(r, j)];
+                    let col = j * qp + i * p + r;
+                    tg[(re, col)] = e.re;
+                    tg[(im, col)] = e.im;
+                }
+            }
+            zi *= zk;
         }
     }
-    zp
 }
 
-/// The R factor (`ncols x ncols`) of a tall matrix by Householder QR in place (faer), without
-/// the copy [`Mat::qr`] makes.
-fn r_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
+/// Householder QR of a tall matrix in place (faer): R on and above the diagonal, the essential
+/// parts of the reflectors below it; returns their block coefficients.
+fn qr_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
     use faer::dyn_stack::{MemBuffer, MemStack};
     use faer::linalg::qr::no_pivoting::factor;
     let (rows, cols) = a.shape();
     let bs = factor::recommended_block_size::<f64>(rows, cols);
-    let mut coeff = Mat::<f64>::zeros(bs, cols);
-    let par = faer::get_global_parallelism();
+    let mut coeff = Mat::<f64>::zeros(bs, cols.min(rows));
+    let par = faer::Par::Seq;
     factor::qr_in_place(
         a.as_mut(),
         coeff.as_mut(),
@@ -62,6 +81,13 @@ fn r_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
         ))),
         Default::default(),
     );
+    coeff
+}
+
+/// The R factor (`ncols x ncols`) of a tall matrix, factored in place.
+fn r_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
+    qr_in_place(a.as_mut());
+    let cols = a.ncols();
     Mat::from_fn(cols, cols, |i, j| if i <= j { a[(i, j)] } else { 0.0 })
 }
 
@@ -90,32 +116,26 @@ pub fn signal_subspace(
     let qw = if keep_d { q } else { q - 1 };
     let qp = q * p;
     let floor = super::order::round_off_floor(2 * nl * m, qw * m + qp);
-    let zp = weighted_powers(z, data, q);
-    let part = |row: usize, v: Complex64| if row % 2 == 0 { v.re } else { v.im };
-    let v = Mat::from_fn(2 * nl, qw, |row, i| part(row, zp[i * nl + row / 2]));
+    let mut v = Mat::<f64>::zeros(2 * nl, qw);
     // T_G^(1) | ... | T_G^(m); column (j, i, r) at j q p + i p + r.
-    let mut tg = Mat::from_fn(2 * nl, m * qp, |row, col| {
-        let (j, ir) = (col / qp, col % qp);
-        let (i, r) = (ir / p, ir % p);
-        let k = row / 2;
-        part(row, zp[i * nl + k] * data.g[k][(r, j)])
-    });
-    let qr_v = v.qr();
-    let (basis, coeff) = (qr_v.Q_basis(), qr_v.Q_coeff());
-    let par = faer::Par::Seq;
+    let mut tg = Mat::<f64>::zeros(2 * nl, m * qp);
+    fill_data(z, data, q, v.as_mut(), tg.as_mut());
+    let coeff = qr_in_place(v.as_mut());
+    // The reflectors are unit lower trapezoidal: the R above the diagonal is not read.
+    let basis = v.as_ref();
     householder::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
         basis,
-        coeff,
+        coeff.as_ref(),
         faer::Conj::No,
         tg.as_mut(),
-        par,
+        faer::Par::Seq,
         MemStack::new(&mut MemBuffer::new(
             householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<
                 f64,
             >(basis.nrows(), coeff.nrows(), m * qp),
         )),
     );
-    let skip = basis.ncols();
+    let skip = qw;
     let rest = 2 * nl - skip;
     let r22 = if m == 1 && rest >= qp {
         r_in_place(tg.get_mut(skip.., ..))

@@ -39,14 +39,18 @@ pub fn solve_bd(
         Mat::zeros(n, p),
     )?;
     let resolvent = Resolvent::new(&dual);
+    let mut scratch = resolvent.scratch();
+    let mut ct = Mat::<Complex64>::zeros(n, p);
     let rows = 2 * points.len() * p;
     let mut phi = Mat::<f64>::zeros(rows, n + nd);
     let mut y = Mat::<f64>::zeros(rows, m);
     for (k, (&x, gk)) in points.iter().zip(g).enumerate() {
         let w = weights[k];
-        let ct = resolvent.eval(x).ok_or_else(|| {
-            SubspaceError::Numerical(format!("line {k}: the frequency coincides with a pole"))
-        })?;
+        if !resolvent.eval_into(x, &mut scratch, ct.as_mut()) {
+            return Err(SubspaceError::Numerical(format!(
+                "line {k}: the frequency coincides with a pole"
+            )));
+        }
         for o in 0..p {
             let row = 2 * (k * p + o);
             for s in 0..n {
