@@ -1,10 +1,13 @@
 //! Continuous-time subspace identification at the paper's sizes (same data and algorithm as
 //! `benches/subspace_numpy.py`): the App. A plant, 2001 lines, 3 inputs, order 6 (q = 24), and
-//! the 12-state S, 6401 lines, 1 input, order 12 (q = 48); D = 0, default alpha.
+//! the 12-state S, 6401 lines, 1 input, order 12 (q = 48); D = 0, default alpha. Each case
+//! twice: a fresh call (as numpy's) and with a [`Workspace`] reused across calls (as an order
+//! scan or a design search would hold one).
 
 use avc_ident::lti::{Domain, StateSpace};
 use avc_ident::subspace::{
-    identify_continuous, ContinuousOptions, Feedthrough, FrfData, Options, Order, Stability,
+    identify_continuous, identify_continuous_in, ContinuousOptions, Feedthrough, FrfData, Options,
+    Order, Stability, Workspace,
 };
 use criterion::{criterion_group, criterion_main, Criterion};
 use faer::Mat;
@@ -54,6 +57,10 @@ fn bench_case(cr: &mut Criterion, name: &str, sys: &StateSpace, fmax: f64, n: us
     };
     cr.bench_function(name, |b| {
         b.iter(|| identify_continuous(&data, &opts).unwrap())
+    });
+    let mut ws = Workspace::new();
+    cr.bench_function(&format!("{name}, workspace reused"), |b| {
+        b.iter(|| identify_continuous_in(&mut ws, &data, &opts).unwrap())
     });
 }
 

@@ -12,6 +12,7 @@
 //! `L = R^T`, so only `R` is formed (Householder, faer), never `Q`; the zeros of the input part
 //! are skipped ([`signal_subspace`]).
 
+use super::workspace::{view, Workspace};
 use super::{FrfData, SubspaceError};
 use faer::Mat;
 use num_complex::Complex64;
@@ -28,7 +29,8 @@ pub struct Subspace {
 
 /// The real-form blocks of line k in rows `2k` (real part) and `2k + 1` (imaginary part):
 /// `v[., i] = w_k z_k^i` for `i < q_w` (`2N x q_w`) and `tg[., j q p + i p + r] = w_k z_k^i
-/// G_k[r, j]` for `i < q` (`2N x m q p`), the powers by repeated multiplication.
+/// G_k[r, j]` for `i < q` (`2N x m q p`), the powers by repeated multiplication. Written column
+/// by column (both are column-major).
 fn fill_data(
     z: &[Complex64],
     data: &FrfData,
@@ -38,30 +40,39 @@ fn fill_data(
 ) {
     let (m, p) = (data.ninputs(), data.noutputs());
     let (qw, qp) = (v.ncols(), q * p);
-    for (k, (&zk, gk)) in z.iter().zip(data.g).enumerate() {
-        let (re, im) = (2 * k, 2 * k + 1);
-        let mut zi = Complex64::new(data.weight(k), 0.0);
-        for i in 0..q {
-            if i < qw {
-                v[(re, i)] = zi.re;
-                v[(im, i)] = zi.im;
+    let write = |col: faer::ColMut<'_, f64>, values: &mut dyn Iterator<Item = Complex64>| {
+        let col = col.try_as_col_major_mut().expect("contiguous column");
+        for (pair, x) in col.as_slice_mut().chunks_exact_mut(2).zip(values) {
+            pair[0] = x.re;
+            pair[1] = x.im;
+        }
+    };
+    // `w_k z_k^i` for the current block row i.
+    let mut zi: Vec<Complex64> = (0..z.len())
+        .map(|k| Complex64::new(data.weight(k), 0.0))
+        .collect();
+    for i in 0..q {
+        if i < qw {
+            write(v.as_mut().col_mut(i), &mut zi.iter().copied());
+        }
+        for j in 0..m {
+            for r in 0..p {
+                let col = tg.as_mut().col_mut(j * qp + i * p + r);
+                write(
+                    col,
+                    &mut zi.iter().zip(data.g).map(|(&x, gk)| x * gk[(r, j)]),
+                );
             }
-            for j in 0..m {
-                for r in 0..p {
-                    let e = zi * gk[(r, j)];
-                    let col = j * qp + i * p + r;
-                    tg[(re, col)] = e.re;
-                    tg[(im, col)] = e.im;
-                }
-            }
-            zi *= zk;
+        }
+        for (x, &zk) in zi.iter_mut().zip(z) {
+            *x *= zk;
         }
     }
 }
 
 /// Householder QR of a tall matrix in place (faer): R on and above the diagonal, the essential
 /// parts of the reflectors below it; returns their block coefficients.
-fn qr_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
+pub(super) fn qr_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
     use faer::dyn_stack::{MemBuffer, MemStack};
     use faer::linalg::qr::no_pivoting::factor;
     let (rows, cols) = a.shape();
@@ -108,6 +119,7 @@ pub fn signal_subspace(
     data: &FrfData,
     q: usize,
     keep_d: bool,
+    ws: &mut Workspace,
 ) -> Result<Subspace, SubspaceError> {
     use faer::dyn_stack::{MemBuffer, MemStack};
     use faer::linalg::householder;
@@ -116,9 +128,9 @@ pub fn signal_subspace(
     let qw = if keep_d { q } else { q - 1 };
     let qp = q * p;
     let floor = super::order::round_off_floor(2 * nl * m, qw * m + qp);
-    let mut v = Mat::<f64>::zeros(2 * nl, qw);
+    let mut v = view(&mut ws.vandermonde, 2 * nl, qw);
     // T_G^(1) | ... | T_G^(m); column (j, i, r) at j q p + i p + r.
-    let mut tg = Mat::<f64>::zeros(2 * nl, m * qp);
+    let mut tg = view(&mut ws.data, 2 * nl, m * qp);
     fill_data(z, data, q, v.as_mut(), tg.as_mut());
     let coeff = qr_in_place(v.as_mut());
     // The reflectors are unit lower trapezoidal: the R above the diagonal is not read.
@@ -141,10 +153,12 @@ pub fn signal_subspace(
         r_in_place(tg.get_mut(skip.., ..))
     } else {
         // At least q p rows, so that R22 is square (zero rows change nothing).
-        let mut y = Mat::<f64>::zeros((rest * m).max(qp), qp);
+        let mut y = view(&mut ws.stacked, (rest * m).max(qp), qp);
+        y.as_mut().get_mut(rest * m.., ..).fill(0.0);
         for j in 0..m {
-            y.get_mut(j * rest..(j + 1) * rest, ..)
-                .copy_from(tg.get(skip.., j * qp..(j + 1) * qp));
+            y.as_mut()
+                .get_mut(j * rest..(j + 1) * rest, ..)
+                .copy_from(tg.as_ref().get(skip.., j * qp..(j + 1) * qp));
         }
         r_in_place(y.as_mut())
     };

@@ -6,12 +6,15 @@
 //! regressor `Phi_k = [C (x_k I - A)^-1, I_p]` for every column, so one real least-squares
 //! problem (rows `[Re; Im]` of every line, QR) gives all m columns at once. `C (xI - A)^-1` is
 //! evaluated as `((xI - A^T)^-1 C^T)^T` with A^T reduced once to Hessenberg form
-//! ([`crate::freqresp::Resolvent`]), O(n^2 p) per line.
+//! ([`crate::freqresp::Resolvent`]), O(n^2 p) per line. The regressor lives in the
+//! [`Workspace`] and is factored there (Householder QR in place, `Q^T` applied to the right-hand
+//! side, back substitution on R).
 
+use super::arbitrary::qr_in_place;
+use super::workspace::{view, Workspace};
 use super::{Feedthrough, SubspaceError};
 use crate::freqresp::Resolvent;
 use crate::lti::{Domain, StateSpace};
-use faer::linalg::solvers::SolveLstsq;
 use faer::Mat;
 use num_complex::Complex64;
 
@@ -23,6 +26,7 @@ pub fn solve_bd(
     g: &[Mat<Complex64>],
     weights: &[f64],
     feedthrough: Feedthrough,
+    ws: &mut Workspace,
 ) -> Result<(Mat<f64>, Mat<f64>), SubspaceError> {
     let n = a.nrows();
     let (p, m) = (g[0].nrows(), g[0].ncols());
@@ -42,8 +46,15 @@ pub fn solve_bd(
     let mut scratch = resolvent.scratch();
     let mut ct = Mat::<Complex64>::zeros(n, p);
     let rows = 2 * points.len() * p;
-    let mut phi = Mat::<f64>::zeros(rows, n + nd);
-    let mut y = Mat::<f64>::zeros(rows, m);
+    if rows < n + nd {
+        return Err(SubspaceError::Numerical(format!(
+            "least squares for B, D has {rows} equations for {} unknowns per input",
+            n + nd
+        )));
+    }
+    let mut phi = view(&mut ws.regressor, rows, n + nd);
+    phi.fill(0.0);
+    let mut y = view(&mut ws.rhs, rows, m);
     for (k, (&x, gk)) in points.iter().zip(g).enumerate() {
         let w = weights[k];
         if !resolvent.eval_into(x, &mut scratch, ct.as_mut()) {
@@ -68,13 +79,7 @@ pub fn solve_bd(
             }
         }
     }
-    if rows < n + nd {
-        return Err(SubspaceError::Numerical(format!(
-            "least squares for B, D has {rows} equations for {} unknowns per input",
-            n + nd
-        )));
-    }
-    let theta = phi.qr().solve_lstsq(&y);
+    let theta = solve_lstsq_in_place(phi, y);
     if theta
         .col_iter()
         .any(|col| col.iter().any(|v| !v.is_finite()))
@@ -90,4 +95,32 @@ pub fn solve_bd(
         Mat::zeros(p, m)
     };
     Ok((b, d))
+}
+
+/// The least-squares solution of `phi theta = y` (`phi` tall, full column rank), both
+/// overwritten: Householder QR of `phi` in place, `Q^T y`, back substitution on the top rows.
+fn solve_lstsq_in_place(mut phi: faer::MatMut<'_, f64>, mut y: faer::MatMut<'_, f64>) -> Mat<f64> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::{householder, triangular_solve};
+    let (cols, rhs) = (phi.ncols(), y.ncols());
+    let coeff = qr_in_place(phi.as_mut());
+    householder::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
+        phi.as_ref(),
+        coeff.as_ref(),
+        faer::Conj::No,
+        y.as_mut(),
+        faer::Par::Seq,
+        MemStack::new(&mut MemBuffer::new(
+            householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<
+                f64,
+            >(phi.nrows(), coeff.nrows(), rhs),
+        )),
+    );
+    let mut theta = y.get(..cols, ..).to_owned();
+    triangular_solve::solve_upper_triangular_in_place(
+        phi.get(..cols, ..),
+        theta.as_mut(),
+        faer::Par::Seq,
+    );
+    theta
 }

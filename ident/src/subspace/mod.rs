@@ -27,11 +27,13 @@ pub mod lsq;
 pub mod order;
 pub mod shift;
 pub mod stability;
+pub mod workspace;
 
 use crate::lti::{Domain, LtiError, StateSpace};
 use faer::Mat;
 use num_complex::Complex64;
 use std::f64::consts::PI;
+pub use workspace::Workspace;
 
 /// Why an identification cannot be done on the data and settings given.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -469,12 +471,13 @@ fn finish(
     data: &FrfData,
     ls_weights: &[f64],
     opts: &Options,
+    ws: &mut Workspace,
 ) -> Result<Fitted, SubspaceError> {
     let (a, reflected) = match opts.stability {
         Stability::Reflect => stability::reflect(&a, domain)?,
         Stability::None | Stability::Shift => (a, 0),
     };
-    let (b, d) = lsq::solve_bd(&a, &c, points, data.g, ls_weights, opts.feedthrough)?;
+    let (b, d) = lsq::solve_bd(&a, &c, points, data.g, ls_weights, opts.feedthrough, ws)?;
     let model = StateSpace::with_default_names(domain, a, b, c, d)?;
     if opts.stability != Stability::None {
         stability::check_stable(&model)?;
@@ -498,6 +501,16 @@ pub fn identify_discrete(
     ts: f64,
     opts: &Options,
 ) -> Result<Identified, SubspaceError> {
+    identify_discrete_in(&mut Workspace::new(), data, ts, opts)
+}
+
+/// [`identify_discrete`] with the large matrices in `ws` (reused across calls).
+pub fn identify_discrete_in(
+    ws: &mut Workspace,
+    data: &FrfData,
+    ts: f64,
+    opts: &Options,
+) -> Result<Identified, SubspaceError> {
     data.validate()?;
     let omegas = discrete_omegas(data, ts, false)?;
     let q = block_rows(opts, data)?;
@@ -507,7 +520,7 @@ pub fn identify_discrete(
         .map(|&w| Complex64::from_polar(1.0, w))
         .collect();
     let keep_d = opts.feedthrough == Feedthrough::Estimate;
-    let sub = arbitrary::signal_subspace(&z, data, q, keep_d)?;
+    let sub = arbitrary::signal_subspace(&z, data, q, keep_d, ws)?;
     let n = resolve_order(opts.order, &sub, q, data.noutputs())?;
     let (a, c) = shift::a_and_c(&sub.basis, n, data.noutputs(), opts.stability)?;
     let fitted = finish(
@@ -518,6 +531,7 @@ pub fn identify_discrete(
         data,
         &line_weights(data),
         opts,
+        ws,
     )?;
     Ok(Identified {
         model: fitted.model,
@@ -588,7 +602,16 @@ pub fn identify_equidistant(
             }
         })
         .collect();
-    let fitted = finish(Domain::Discrete { ts }, a, c, &z, data, &w, opts)?;
+    let fitted = finish(
+        Domain::Discrete { ts },
+        a,
+        c,
+        &z,
+        data,
+        &w,
+        opts,
+        &mut Workspace::new(),
+    )?;
     Ok(Identified {
         model: fitted.model,
         floor: sub.floor,
@@ -613,6 +636,15 @@ pub fn identify_continuous(
     data: &FrfData,
     opts: &ContinuousOptions,
 ) -> Result<Identified, SubspaceError> {
+    identify_continuous_in(&mut Workspace::new(), data, opts)
+}
+
+/// [`identify_continuous`] with the large matrices in `ws` (reused across calls).
+pub fn identify_continuous_in(
+    ws: &mut Workspace,
+    data: &FrfData,
+    opts: &ContinuousOptions,
+) -> Result<Identified, SubspaceError> {
     data.validate()?;
     let common = &opts.common;
     let omega_max = 2.0 * PI * data.freqs_hz[data.nlines() - 1];
@@ -633,7 +665,7 @@ pub fn identify_continuous(
         .iter()
         .map(|&f| bilinear::z_of_omega(2.0 * PI * f, alpha))
         .collect();
-    let sub = arbitrary::signal_subspace(&z, data, q, true)?;
+    let sub = arbitrary::signal_subspace(&z, data, q, true, ws)?;
     let n = resolve_order(common.order, &sub, q, data.noutputs())?;
     let (ad, cd) = shift::a_and_c(&sub.basis, n, data.noutputs(), common.stability)?;
     let (a, c) = bilinear::to_continuous(&ad, &cd, alpha)?;
@@ -650,6 +682,7 @@ pub fn identify_continuous(
         data,
         &line_weights(data),
         common,
+        ws,
     )?;
     Ok(Identified {
         model: fitted.model,
