@@ -9,9 +9,10 @@
 //! weight. The LQ factorisation `[𝒲; 𝒢] = [[L11, 0], [L21, L22]] Q^T` removes the input part; the
 //! left singular vectors of `L22` belonging to the n largest singular values span the range of
 //! `O_q` (MAL96 eqs. (30)–(33)). The LQ is computed as the QR factorisation of the transpose,
-//! `L = R^T`, so only `R` is formed (Householder, faer), never `Q`; the zeros of the input part
+//! `L = R^T`, so only `R` is formed (Householder, [`super::householder`]), never `Q`; the zeros of the input part
 //! are skipped ([`signal_subspace`]).
 
+use super::householder::qr_in_place;
 use super::workspace::{view, Workspace};
 use super::{FrfData, SubspaceError};
 use faer::Mat;
@@ -70,31 +71,6 @@ fn fill_data(
     }
 }
 
-/// Householder QR of a tall matrix in place (faer): R on and above the diagonal, the essential
-/// parts of the reflectors below it; returns their block coefficients.
-pub(super) fn qr_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
-    use faer::dyn_stack::{MemBuffer, MemStack};
-    use faer::linalg::qr::no_pivoting::factor;
-    let (rows, cols) = a.shape();
-    let bs = factor::recommended_block_size::<f64>(rows, cols);
-    let mut coeff = Mat::<f64>::zeros(bs, cols.min(rows));
-    let par = faer::Par::Seq;
-    factor::qr_in_place(
-        a.as_mut(),
-        coeff.as_mut(),
-        par,
-        MemStack::new(&mut MemBuffer::new(factor::qr_in_place_scratch::<f64>(
-            rows,
-            cols,
-            bs,
-            par,
-            Default::default(),
-        ))),
-        Default::default(),
-    );
-    coeff
-}
-
 /// The R factor (`ncols x ncols`) of a tall matrix, factored in place.
 fn r_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
     qr_in_place(a.as_mut());
@@ -121,8 +97,6 @@ pub fn signal_subspace(
     keep_d: bool,
     ws: &mut Workspace,
 ) -> Result<Subspace, SubspaceError> {
-    use faer::dyn_stack::{MemBuffer, MemStack};
-    use faer::linalg::householder;
     let (m, p) = (data.ninputs(), data.noutputs());
     let nl = z.len();
     let qw = if keep_d { q } else { q - 1 };
@@ -132,21 +106,8 @@ pub fn signal_subspace(
     // T_G^(1) | ... | T_G^(m); column (j, i, r) at j q p + i p + r.
     let mut tg = view(&mut ws.data, 2 * nl, m * qp);
     fill_data(z, data, q, v.as_mut(), tg.as_mut());
-    let coeff = qr_in_place(v.as_mut());
-    // The reflectors are unit lower trapezoidal: the R above the diagonal is not read.
-    let basis = v.as_ref();
-    householder::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
-        basis,
-        coeff.as_ref(),
-        faer::Conj::No,
-        tg.as_mut(),
-        faer::Par::Seq,
-        MemStack::new(&mut MemBuffer::new(
-            householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<
-                f64,
-            >(basis.nrows(), coeff.nrows(), m * qp),
-        )),
-    );
+    let reflectors = qr_in_place(v.as_mut());
+    reflectors.apply_transpose(v.as_ref(), tg.as_mut());
     let skip = qw;
     let rest = 2 * nl - skip;
     let r22 = if m == 1 && rest >= qp {

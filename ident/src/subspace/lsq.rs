@@ -10,7 +10,7 @@
 //! [`Workspace`] and is factored there (Householder QR in place, `Q^T` applied to the right-hand
 //! side, back substitution on R).
 
-use super::arbitrary::qr_in_place;
+use super::householder::qr_in_place;
 use super::workspace::{view, Workspace};
 use super::{Feedthrough, SubspaceError};
 use crate::freqresp::Resolvent;
@@ -100,22 +100,9 @@ pub fn solve_bd(
 /// The least-squares solution of `phi theta = y` (`phi` tall, full column rank), both
 /// overwritten: Householder QR of `phi` in place, `Q^T y`, back substitution on the top rows.
 fn solve_lstsq_in_place(mut phi: faer::MatMut<'_, f64>, mut y: faer::MatMut<'_, f64>) -> Mat<f64> {
-    use faer::dyn_stack::{MemBuffer, MemStack};
-    use faer::linalg::{householder, triangular_solve};
-    let (cols, rhs) = (phi.ncols(), y.ncols());
-    let coeff = qr_in_place(phi.as_mut());
-    householder::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
-        phi.as_ref(),
-        coeff.as_ref(),
-        faer::Conj::No,
-        y.as_mut(),
-        faer::Par::Seq,
-        MemStack::new(&mut MemBuffer::new(
-            householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<
-                f64,
-            >(phi.nrows(), coeff.nrows(), rhs),
-        )),
-    );
+    use faer::linalg::triangular_solve;
+    let cols = phi.ncols();
+    qr_in_place(phi.as_mut()).apply_transpose(phi.as_ref(), y.as_mut());
     let mut theta = y.get(..cols, ..).to_owned();
     triangular_solve::solve_upper_triangular_in_place(
         phi.get(..cols, ..),

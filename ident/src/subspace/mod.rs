@@ -22,6 +22,7 @@
 pub mod arbitrary;
 pub mod bilinear;
 pub mod fit;
+mod householder;
 pub mod idft;
 pub mod lsq;
 pub mod order;
