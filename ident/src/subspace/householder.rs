@@ -91,8 +91,8 @@ fn factor_panel(mut p: MatMut<'_, f64>, tau: &mut [f64]) {
         let h = w / 2;
         let (mut left, right) = p.as_mut().split_at_col_mut(h);
         factor_panel(left.as_mut(), &mut tau[..h]);
-        let v = explicit_v(left.as_ref());
-        apply_block(v.as_ref(), block_t(v.as_ref(), &tau[..h]).as_ref(), right);
+        let t = block_t(left.as_ref(), &tau[..h]);
+        apply_block(left.as_ref(), t.as_ref(), right);
         factor_panel(p.get_mut(h.., h..), &mut tau[h..]);
         return;
     }
@@ -115,20 +115,32 @@ fn factor_panel(mut p: MatMut<'_, f64>, tau: &mut [f64]) {
     }
 }
 
-/// The explicit `V` of a factored panel (`rows x w`, unit diagonal, zeros above).
-fn explicit_v(p: MatRef<'_, f64>) -> Mat<f64> {
-    let mut v = Mat::<f64>::zeros(p.nrows(), p.ncols());
-    for j in 0..p.ncols() {
-        v.as_mut().get_mut(j + 1.., j).copy_from(p.get(j + 1.., j));
-        v[(j, j)] = 1.0;
-    }
-    v
+/// The unit lower triangular top `w x w` block of the `V` of a factored panel (the rows below
+/// are read in place).
+fn top_of_v(p: MatRef<'_, f64>) -> Mat<f64> {
+    let w = p.ncols();
+    Mat::from_fn(w, w, |i, j| match i.cmp(&j) {
+        std::cmp::Ordering::Less => 0.0,
+        std::cmp::Ordering::Equal => 1.0,
+        std::cmp::Ordering::Greater => p[(i, j)],
+    })
 }
 
-/// `T` of `I - V T V^T` from V and the taus (LAPACK `dlarft`, forward, column-wise).
-fn block_t(v: MatRef<'_, f64>, tau: &[f64]) -> Mat<f64> {
-    let w = v.ncols();
-    let g = v.transpose() * v;
+/// `T` of `I - V T V^T` from the factored panel `p` and the taus (LAPACK `dlarft`, forward,
+/// column-wise, with `V^T V` as one product).
+fn block_t(p: MatRef<'_, f64>, tau: &[f64]) -> Mat<f64> {
+    let w = p.ncols();
+    let top = top_of_v(p);
+    let bottom = p.get(w.., ..);
+    let mut g = top.transpose() * &top;
+    matmul(
+        g.as_mut(),
+        Accum::Add,
+        bottom.transpose(),
+        bottom,
+        1.0,
+        Par::Seq,
+    );
     let mut t = Mat::<f64>::zeros(w, w);
     for i in 0..w {
         for r in 0..i {
@@ -140,11 +152,24 @@ fn block_t(v: MatRef<'_, f64>, tau: &[f64]) -> Mat<f64> {
     t
 }
 
-/// `b <- (I - V T V^T)^T b`.
-fn apply_block(v: MatRef<'_, f64>, t: MatRef<'_, f64>, mut b: MatMut<'_, f64>) {
-    let w = v.transpose() * b.as_ref();
-    let w = t.transpose() * &w;
-    matmul(b.as_mut(), Accum::Add, v, &w, -1.0, Par::Seq);
+/// `b <- (I - V T V^T)^T b`, V that of the factored panel `p` (as many rows as `b`).
+fn apply_block(p: MatRef<'_, f64>, t: MatRef<'_, f64>, b: MatMut<'_, f64>) {
+    let w = p.ncols();
+    let top = top_of_v(p);
+    let bottom = p.get(w.., ..);
+    let (mut b_top, mut b_bottom) = b.split_at_row_mut(w);
+    let mut x = top.transpose() * b_top.as_ref();
+    matmul(
+        x.as_mut(),
+        Accum::Add,
+        bottom.transpose(),
+        b_bottom.as_ref(),
+        1.0,
+        Par::Seq,
+    );
+    let x = t.transpose() * &x;
+    matmul(b_top.as_mut(), Accum::Add, &top, &x, -1.0, Par::Seq);
+    matmul(b_bottom.as_mut(), Accum::Add, bottom, &x, -1.0, Par::Seq);
 }
 
 /// Householder QR of `a` (`rows >= cols`, contiguous columns) in place: R on and above the
@@ -161,10 +186,13 @@ pub(super) fn qr_in_place(mut a: MatMut<'_, f64>) -> Reflectors {
         let (panel, trailing) = right.split_at_col_mut(w);
         let mut panel = panel.subrows_mut(c0, rows - c0);
         factor_panel(panel.as_mut(), &mut tau[..w]);
-        let v = explicit_v(panel.as_ref());
-        let t = block_t(v.as_ref(), &tau[..w]);
+        let t = block_t(panel.as_ref(), &tau[..w]);
         if trailing.ncols() > 0 {
-            apply_block(v.as_ref(), t.as_ref(), trailing.subrows_mut(c0, rows - c0));
+            apply_block(
+                panel.as_ref(),
+                t.as_ref(),
+                trailing.subrows_mut(c0, rows - c0),
+            );
         }
         panels.push((c0, t));
         c0 += w;
@@ -178,9 +206,8 @@ impl Reflectors {
     pub(super) fn apply_transpose(&self, factored: MatRef<'_, f64>, mut b: MatMut<'_, f64>) {
         let rows = factored.nrows();
         for (c0, t) in &self.panels {
-            let v = explicit_v(factored.get(*c0.., *c0..*c0 + t.ncols()));
             apply_block(
-                v.as_ref(),
+                factored.get(*c0.., *c0..*c0 + t.ncols()),
                 t.as_ref(),
                 b.as_mut().subrows_mut(*c0, rows - c0),
             );
