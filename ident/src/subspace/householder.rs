@@ -96,17 +96,17 @@ fn factor_panel(mut p: MatMut<'_, f64>, tau: &mut [f64]) {
         factor_panel(p.get_mut(h.., h..), &mut tau[h..]);
         return;
     }
-    for c in 0..w {
+    for (c, tau_c) in tau.iter_mut().enumerate() {
         let (left, right) = p.as_mut().split_at_col_mut(c + 1);
         let x = &mut slice_mut(left.col_mut(c))[c..];
-        tau[c] = make_reflector(x);
-        if tau[c] == 0.0 {
+        *tau_c = make_reflector(x);
+        if *tau_c == 0.0 {
             continue;
         }
         let v = &x[1..];
         for y in right.col_iter_mut() {
             let y = &mut slice_mut(y)[c..];
-            let s = tau[c] * (y[0] + dot(v, &y[1..]));
+            let s = *tau_c * (y[0] + dot(v, &y[1..]));
             y[0] -= s;
             for (yi, vi) in y[1..].iter_mut().zip(v) {
                 *yi -= s * vi;

@@ -466,8 +466,7 @@ struct Fitted {
 /// per-line weights.
 fn finish(
     domain: Domain,
-    a: Mat<f64>,
-    c: Mat<f64>,
+    (a, c): (Mat<f64>, Mat<f64>),
     points: &[Complex64],
     data: &FrfData,
     ls_weights: &[f64],
@@ -526,8 +525,7 @@ pub fn identify_discrete_in(
     let (a, c) = shift::a_and_c(&sub.basis, n, data.noutputs(), opts.stability)?;
     let fitted = finish(
         Domain::Discrete { ts },
-        a,
-        c,
+        (a, c),
         &z,
         data,
         &line_weights(data),
@@ -605,8 +603,7 @@ pub fn identify_equidistant(
         .collect();
     let fitted = finish(
         Domain::Discrete { ts },
-        a,
-        c,
+        (a, c),
         &z,
         data,
         &w,
@@ -677,8 +674,7 @@ pub fn identify_continuous_in(
         .collect();
     let fitted = finish(
         Domain::Continuous,
-        a,
-        c,
+        (a, c),
         &s,
         data,
         &line_weights(data),
