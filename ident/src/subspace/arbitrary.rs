@@ -9,9 +9,11 @@
 //! weight. The LQ factorisation `[𝒲; 𝒢] = [[L11, 0], [L21, L22]] Q^T` removes the input part; the
 //! left singular vectors of `L22` belonging to the n largest singular values span the range of
 //! `O_q` (MAL96 eqs. (30)–(33)). The LQ is computed as the QR factorisation of the transpose,
-//! `L = R^T`, so only `R` is formed (Householder, faer), never `Q`; the zeros of the input part
+//! `L = R^T`, so only `R` is formed (Householder, [`super::householder`]), never `Q`; the zeros of the input part
 //! are skipped ([`signal_subspace`]).
 
+use super::householder::qr_in_place;
+use super::workspace::{view, Workspace};
 use super::{FrfData, SubspaceError};
 use faer::Mat;
 use num_complex::Complex64;
@@ -26,42 +28,53 @@ pub struct Subspace {
     pub floor: f64,
 }
 
-/// `w_k z_k^i` for `i < q`, row-major by i (`q x N`).
-fn weighted_powers(z: &[Complex64], data: &FrfData, q: usize) -> Vec<Complex64> {
-    let nl = z.len();
-    let mut zp = vec![Complex64::new(0.0, 0.0); q * nl];
-    for (k, &zk) in z.iter().enumerate() {
-        let mut acc = Complex64::new(data.weight(k), 0.0);
-        for i in 0..q {
-            zp[i * nl + k] = acc;
-            acc *= zk;
+/// The real-form blocks of line k in rows `2k` (real part) and `2k + 1` (imaginary part):
+/// `v[., i] = w_k z_k^i` for `i < q_w` (`2N x q_w`) and `tg[., j q p + i p + r] = w_k z_k^i
+/// G_k[r, j]` for `i < q` (`2N x m q p`), the powers by repeated multiplication. Written column
+/// by column (both are column-major).
+fn fill_data(
+    z: &[Complex64],
+    data: &FrfData,
+    q: usize,
+    mut v: faer::MatMut<'_, f64>,
+    mut tg: faer::MatMut<'_, f64>,
+) {
+    let (m, p) = (data.ninputs(), data.noutputs());
+    let (qw, qp) = (v.ncols(), q * p);
+    let write = |col: faer::ColMut<'_, f64>, values: &mut dyn Iterator<Item = Complex64>| {
+        let col = col.try_as_col_major_mut().expect("contiguous column");
+        for (pair, x) in col.as_slice_mut().chunks_exact_mut(2).zip(values) {
+            pair[0] = x.re;
+            pair[1] = x.im;
+        }
+    };
+    // `w_k z_k^i` for the current block row i.
+    let mut zi: Vec<Complex64> = (0..z.len())
+        .map(|k| Complex64::new(data.weight(k), 0.0))
+        .collect();
+    for i in 0..q {
+        if i < qw {
+            write(v.as_mut().col_mut(i), &mut zi.iter().copied());
+        }
+        for j in 0..m {
+            for r in 0..p {
+                let col = tg.as_mut().col_mut(j * qp + i * p + r);
+                write(
+                    col,
+                    &mut zi.iter().zip(data.g).map(|(&x, gk)| x * gk[(r, j)]),
+                );
+            }
+        }
+        for (x, &zk) in zi.iter_mut().zip(z) {
+            *x *= zk;
         }
     }
-    zp
 }
 
-/// The R factor (`ncols x ncols`) of a tall matrix by Householder QR in place (faer), without
-/// the copy [`Mat::qr`] makes.
+/// The R factor (`ncols x ncols`) of a tall matrix, factored in place.
 fn r_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
-    use faer::dyn_stack::{MemBuffer, MemStack};
-    use faer::linalg::qr::no_pivoting::factor;
-    let (rows, cols) = a.shape();
-    let bs = factor::recommended_block_size::<f64>(rows, cols);
-    let mut coeff = Mat::<f64>::zeros(bs, cols);
-    let par = faer::get_global_parallelism();
-    factor::qr_in_place(
-        a.as_mut(),
-        coeff.as_mut(),
-        par,
-        MemStack::new(&mut MemBuffer::new(factor::qr_in_place_scratch::<f64>(
-            rows,
-            cols,
-            bs,
-            par,
-            Default::default(),
-        ))),
-        Default::default(),
-    );
+    qr_in_place(a.as_mut());
+    let cols = a.ncols();
     Mat::from_fn(cols, cols, |i, j| if i <= j { a[(i, j)] } else { 0.0 })
 }
 
@@ -82,49 +95,31 @@ pub fn signal_subspace(
     data: &FrfData,
     q: usize,
     keep_d: bool,
+    ws: &mut Workspace,
 ) -> Result<Subspace, SubspaceError> {
-    use faer::dyn_stack::{MemBuffer, MemStack};
-    use faer::linalg::householder;
     let (m, p) = (data.ninputs(), data.noutputs());
     let nl = z.len();
     let qw = if keep_d { q } else { q - 1 };
     let qp = q * p;
     let floor = super::order::round_off_floor(2 * nl * m, qw * m + qp);
-    let zp = weighted_powers(z, data, q);
-    let part = |row: usize, v: Complex64| if row % 2 == 0 { v.re } else { v.im };
-    let v = Mat::from_fn(2 * nl, qw, |row, i| part(row, zp[i * nl + row / 2]));
+    let mut v = view(&mut ws.vandermonde, 2 * nl, qw);
     // T_G^(1) | ... | T_G^(m); column (j, i, r) at j q p + i p + r.
-    let mut tg = Mat::from_fn(2 * nl, m * qp, |row, col| {
-        let (j, ir) = (col / qp, col % qp);
-        let (i, r) = (ir / p, ir % p);
-        let k = row / 2;
-        part(row, zp[i * nl + k] * data.g[k][(r, j)])
-    });
-    let qr_v = v.qr();
-    let (basis, coeff) = (qr_v.Q_basis(), qr_v.Q_coeff());
-    let par = faer::Par::Seq;
-    householder::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
-        basis,
-        coeff,
-        faer::Conj::No,
-        tg.as_mut(),
-        par,
-        MemStack::new(&mut MemBuffer::new(
-            householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<
-                f64,
-            >(basis.nrows(), coeff.nrows(), m * qp),
-        )),
-    );
-    let skip = basis.ncols();
+    let mut tg = view(&mut ws.data, 2 * nl, m * qp);
+    fill_data(z, data, q, v.as_mut(), tg.as_mut());
+    let reflectors = qr_in_place(v.as_mut());
+    reflectors.apply_transpose(v.as_ref(), tg.as_mut());
+    let skip = qw;
     let rest = 2 * nl - skip;
     let r22 = if m == 1 && rest >= qp {
         r_in_place(tg.get_mut(skip.., ..))
     } else {
         // At least q p rows, so that R22 is square (zero rows change nothing).
-        let mut y = Mat::<f64>::zeros((rest * m).max(qp), qp);
+        let mut y = view(&mut ws.stacked, (rest * m).max(qp), qp);
+        y.as_mut().get_mut(rest * m.., ..).fill(0.0);
         for j in 0..m {
-            y.get_mut(j * rest..(j + 1) * rest, ..)
-                .copy_from(tg.get(skip.., j * qp..(j + 1) * qp));
+            y.as_mut()
+                .get_mut(j * rest..(j + 1) * rest, ..)
+                .copy_from(tg.as_ref().get(skip.., j * qp..(j + 1) * qp));
         }
         r_in_place(y.as_mut())
     };
