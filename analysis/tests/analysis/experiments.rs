@@ -128,10 +128,13 @@ fn mpc_attenuates_the_first_modes_on_random_noise() {
     assert_eq!(ctl[0].1.frf.outputs(), ["piezo1", "piezo2"]);
 }
 
-/// The PID tuning is deterministic, improves on the open loop on its pulse test, and keeps the
-/// truth loop stable with its margin and without spillover; the LQG weight search matches (or approaches) the MPC's saturation time.
+/// The PID tuning improves on the open loop on its pulse test and keeps the truth loop stable
+/// with its margin and without spillover; the LQG weight search matches (or approaches) the
+/// MPC's saturation time. (That both tunings are deterministic is checked by
+/// `tests/cli/paper_current.rs`: the committed report holds their gains, and a fresh run must
+/// reproduce them; a second tuning here cost 37 s of every CI run.)
 #[test]
-fn baselines_are_tuned_reproducibly() {
+fn baselines_are_tuned_within_their_limits() {
     let ctx = context();
     let pid = ctx.pid().unwrap().clone();
     let ratio = pid.cost_ratio.unwrap();
@@ -145,8 +148,6 @@ fn baselines_are_tuned_reproducibly() {
         .channels
         .iter()
         .all(|c| c.rolloff_hz == Some(PID_ROLLOFF_HZ)));
-    let again = context();
-    assert_eq!(again.pid().unwrap(), &pid);
     let lqg = ctx.lqg().unwrap();
     let (target, got) = (lqg.target_saturation_s.unwrap(), lqg.saturation_s.unwrap());
     // With the rollout saturation handling the MPC hands over to its fallback within tens of
