@@ -37,12 +37,11 @@
 pub mod models;
 pub mod robust;
 pub mod search;
+pub mod settings;
 
 pub use models::{resonances, DesignModels};
-pub use search::{
-    tune, DesignBands, Evaluation, Knobs, Reach, TuneProgress, TuneResult, TuneSettings, Tuned,
-    REACH_DB,
-};
+pub use search::{tune, Evaluation, Knobs, Reach, TuneProgress, TuneResult, Tuned, REACH_DB};
+pub use settings::{DesignBands, TuneSettings};
 
 use crate::paper::stages::StageError;
 use crate::predict::PredictError;

@@ -232,3 +232,18 @@ fn v73_matrix_and_struct_written_by_h5py() {
     assert_eq!(rec.names(), ["col2", "col3"]);
     assert!((rec.fs_hz() - 2048.0).abs() < 1e-9);
 }
+
+/// A fuzzer's find (session 7, the `mat` target): the dSPACE v7.3 test file with a struct
+/// array's dimensions damaged so that their product overflows; it used to size the element
+/// list from them before reading a reference and abort on the allocation. Now a named error.
+#[test]
+fn a_struct_array_with_overflowing_dimensions_is_an_error() {
+    let bytes = data("fuzz_struct_dims_overflow.mat");
+    match parse_mat(&bytes, p()) {
+        Ok(f) => {
+            let r = record_from_mat(&f, &crate::import::RecordOptions::default());
+            assert!(r.is_err(), "{r:?}");
+        }
+        Err(e) => assert!(e.to_string().contains("t.mat"), "{e}"),
+    }
+}

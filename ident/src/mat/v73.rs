@@ -189,11 +189,14 @@ impl Reader {
             .rev()
             .map(|&n| n as usize)
             .collect();
-        let count: usize = dims.iter().product();
-        let mut elements: Vec<Vec<MatValue>> = (0..count).map(|_| Vec::new()).collect();
-        let mut fields = Vec::with_capacity(datasets.len());
-        for d in &datasets {
-            let refs = references(d)?;
+        let count = dims
+            .iter()
+            .try_fold(1usize, |a, &n| a.checked_mul(n))
+            .ok_or_else(|| format!("struct array `{name}`: dimensions {dims:?} overflow"))?;
+        // the references are read (and their counts checked) before anything is sized by the
+        // header's dimensions, which a damaged file can make arbitrarily large
+        let refs: Vec<Vec<u64>> = datasets.iter().map(references).collect::<Result<_, _>>()?;
+        for (d, refs) in datasets.iter().zip(&refs) {
             if refs.len() != count {
                 return Err(format!(
                     "struct array `{name}`: field `{}` holds {} references, field `{}` {count} (one per element expected)",
@@ -202,6 +205,10 @@ impl Reader {
                     datasets[0].name()
                 ));
             }
+        }
+        let mut elements: Vec<Vec<MatValue>> = (0..count).map(|_| Vec::new()).collect();
+        let mut fields = Vec::with_capacity(datasets.len());
+        for (d, refs) in datasets.iter().zip(&refs) {
             for (k, &addr) in refs.iter().enumerate() {
                 let what = format!("{name}({}).{}", k + 1, d.name());
                 elements[k].push(self.target(addr, depth + 1, &what)?);
