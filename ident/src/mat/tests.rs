@@ -247,3 +247,13 @@ fn a_struct_array_with_overflowing_dimensions_is_an_error() {
         Err(e) => assert!(e.to_string().contains("t.mat"), "{e}"),
     }
 }
+
+/// The fuzzer's second find: a v7.3 file whose dataset is an HDF5 scalar (shape `[]`) read as
+/// a MATLAB array without dimensions, which the writer wrote and the v5 reader refused. MATLAB
+/// arrays have at least two dimensions: read as 1 x 1, written and read back.
+#[test]
+fn a_scalar_dataset_reads_as_one_by_one_and_writes_back() {
+    let f = parse_mat(&data("fuzz_scalar_dataset.mat"), p()).unwrap();
+    let bytes = mat_to_bytes(&f).unwrap();
+    parse_mat(&bytes, p()).unwrap();
+}

@@ -183,12 +183,7 @@ impl Reader {
                 "struct array `{name}`: field `{other}` is not a dataset of object references"
             ));
         }
-        let dims: Vec<usize> = datasets[0]
-            .shape()
-            .iter()
-            .rev()
-            .map(|&n| n as usize)
-            .collect();
+        let dims = matlab_dims(datasets[0].shape());
         let count = dims
             .iter()
             .try_fold(1usize, |a, &n| a.checked_mul(n))
@@ -236,9 +231,20 @@ impl Reader {
     }
 }
 
+/// MATLAB's dimensions of an HDF5 shape: reversed (HDF5 is row-major, MATLAB column-major) and
+/// padded with 1 to at least two (a scalar dataset, shape `[]`, is 1 x 1; a vector `[n]` is
+/// n x 1), as every MATLAB array and the v5 format have.
+fn matlab_dims(shape: &[u64]) -> Vec<usize> {
+    let mut dims: Vec<usize> = shape.iter().rev().map(|&n| n as usize).collect();
+    while dims.len() < 2 {
+        dims.push(1);
+    }
+    dims
+}
+
 fn dataset(d: &Dataset) -> Result<MatValue, H5Error> {
     let class = matlab_class(&d.attributes());
-    let dims: Vec<usize> = d.shape().iter().rev().map(|&n| n as usize).collect();
+    let dims = matlab_dims(d.shape());
     // An empty MATLAB array is stored as its dimensions, flagged `MATLAB_empty`.
     if d.attributes().iter().any(|a| a.name == "MATLAB_empty") {
         return Ok(MatValue::Numeric {
