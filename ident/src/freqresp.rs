@@ -17,10 +17,15 @@ pub trait Realization {
 }
 
 /// Precomputed Hessenberg form of a model, evaluated at any point `x` by [`Resolvent::eval`].
+/// `H` and `Q^T B` are kept row by row (`n` rows of `n` and of `m`), the layout the elimination
+/// of [`Resolvent::eval_into`] walks.
 pub struct Resolvent {
-    h: Mat<f64>,
+    n: usize,
+    /// Upper Hessenberg `H`, row-major.
+    h: Vec<f64>,
     cq: Mat<f64>,
-    qtb: Mat<f64>,
+    /// `Q^T B`, row-major.
+    qtb: Vec<f64>,
     d: Mat<f64>,
 }
 
@@ -75,94 +80,98 @@ impl Resolvent {
     /// Reduce the model's A to Hessenberg form and project B and C.
     pub fn new(sys: &impl Realization) -> Self {
         let (h, q) = hessenberg(sys.a());
+        let n = h.nrows();
+        let qtb = q.transpose() * sys.b();
         Self {
+            n,
+            h: (0..n * n).map(|k| h[(k / n, k % n)]).collect(),
             cq: sys.c() * &q,
-            qtb: q.transpose() * sys.b(),
-            h,
+            qtb: (0..n * qtb.ncols())
+                .map(|k| qtb[(k / qtb.ncols(), k % qtb.ncols())])
+                .collect(),
             d: sys.d().clone(),
         }
     }
 
     /// `D + C (xI - A)^-1 B`, or `None` if `xI - A` is singular.
     pub fn eval(&self, x: Complex64) -> Option<Mat<Complex64>> {
-        let mut g = Mat::zeros(self.cq.nrows(), self.qtb.ncols());
+        let mut g = Mat::zeros(self.cq.nrows(), self.d.ncols());
         self.eval_into(x, &mut self.scratch(), g.as_mut())
             .then_some(g)
     }
 
     /// Working storage for [`Resolvent::eval_into`], reusable across points.
     pub fn scratch(&self) -> ResolventScratch {
-        let n = self.h.nrows();
+        let zero = Complex64::new(0.0, 0.0);
         ResolventScratch {
-            mtx: Mat::zeros(n, n),
-            y: Mat::zeros(n, self.qtb.ncols()),
+            mtx: vec![zero; self.n * self.n],
+            y: vec![zero; self.qtb.len()],
         }
     }
 
     /// [`Resolvent::eval`] into `g` (`p x m`) without allocating; `false` (and `g` unspecified)
     /// if `xI - A` is singular or the result is not finite. Gaussian elimination of the
-    /// Hessenberg `xI - H` with partial pivoting between the two rows it touches per column.
+    /// Hessenberg `xI - H` with partial pivoting between the two rows it touches per column
+    /// (only the Hessenberg part of each row is filled and read: row `i` from column `i - 1`).
     pub fn eval_into(
         &self,
         x: Complex64,
         scratch: &mut ResolventScratch,
         mut g: MatMut<'_, Complex64>,
     ) -> bool {
-        let n = self.h.nrows();
-        let m = self.qtb.ncols();
+        let n = self.n;
+        let m = self.d.ncols();
         let p = self.cq.nrows();
         let ResolventScratch { mtx, y } = scratch;
-        for j in 0..n {
-            for i in 0..n {
-                let v = Complex64::new(-self.h[(i, j)], 0.0);
-                mtx[(i, j)] = if i == j { v + x } else { v };
+        for i in 0..n {
+            let from = i.saturating_sub(1);
+            let (h, row) = (&self.h[i * n..(i + 1) * n], &mut mtx[i * n..(i + 1) * n]);
+            for (r, &v) in row[from..].iter_mut().zip(&h[from..]) {
+                *r = Complex64::new(-v, 0.0);
             }
+            row[i] += x;
         }
-        for j in 0..m {
-            for i in 0..n {
-                y[(i, j)] = Complex64::new(self.qtb[(i, j)], 0.0);
-            }
+        for (y, &b) in y.iter_mut().zip(&self.qtb) {
+            *y = Complex64::new(b, 0.0);
         }
         let zero = Complex64::new(0.0, 0.0);
         for k in 0..n {
-            // |a| > |b| compared squared: the same pivots without a hypot per comparison.
-            if k + 1 < n && mtx[(k + 1, k)].norm_sqr() > mtx[(k, k)].norm_sqr() {
-                for j in k..n {
-                    let t = mtx[(k, j)];
-                    mtx[(k, j)] = mtx[(k + 1, j)];
-                    mtx[(k + 1, j)] = t;
-                }
-                for j in 0..m {
-                    let t = y[(k, j)];
-                    y[(k, j)] = y[(k + 1, j)];
-                    y[(k + 1, j)] = t;
-                }
-            }
-            let piv = mtx[(k, k)];
-            if piv == zero || !piv.is_finite() {
-                return false;
-            }
             if k + 1 < n {
-                let l = mtx[(k + 1, k)] / piv;
+                let (top, rest) = mtx[k * n..(k + 2) * n].split_at_mut(n);
+                let (yk, yk1) = y[k * m..(k + 2) * m].split_at_mut(m);
+                // |a| > |b| compared squared: the same pivots without a hypot per comparison.
+                if rest[k].norm_sqr() > top[k].norm_sqr() {
+                    top[k..].swap_with_slice(&mut rest[k..]);
+                    yk.swap_with_slice(yk1);
+                }
+                let piv = top[k];
+                if piv == zero || !piv.is_finite() {
+                    return false;
+                }
+                let l = rest[k] / piv;
                 if l != zero {
-                    for j in k + 1..n {
-                        let t = mtx[(k, j)];
-                        mtx[(k + 1, j)] -= l * t;
+                    for (r, &t) in rest[k + 1..].iter_mut().zip(&top[k + 1..]) {
+                        *r -= l * t;
                     }
-                    for j in 0..m {
-                        let t = y[(k, j)];
-                        y[(k + 1, j)] -= l * t;
+                    for (r, &t) in yk1.iter_mut().zip(yk.iter()) {
+                        *r -= l * t;
                     }
+                }
+            } else {
+                let piv = mtx[k * n + k];
+                if piv == zero || !piv.is_finite() {
+                    return false;
                 }
             }
         }
-        for j in 0..m {
-            for k in (0..n).rev() {
-                let mut s = y[(k, j)];
-                for i in k + 1..n {
-                    s -= mtx[(k, i)] * y[(i, j)];
+        for k in (0..n).rev() {
+            let row = &mtx[k * n..(k + 1) * n];
+            for j in 0..m {
+                let mut s = y[k * m + j];
+                for (i, &a) in row.iter().enumerate().skip(k + 1) {
+                    s -= a * y[i * m + j];
                 }
-                y[(k, j)] = s / mtx[(k, k)];
+                y[k * m + j] = s / row[k];
             }
         }
         let mut finite = true;
@@ -170,7 +179,7 @@ impl Resolvent {
             for i in 0..p {
                 let mut s = Complex64::new(self.d[(i, j)], 0.0);
                 for k in 0..n {
-                    s += self.cq[(i, k)] * y[(k, j)];
+                    s += self.cq[(i, k)] * y[k * m + j];
                 }
                 finite &= s.is_finite();
                 g[(i, j)] = s;
@@ -183,6 +192,8 @@ impl Resolvent {
 /// Working storage of [`Resolvent::eval_into`] (`xI - H` and the right-hand sides), made by
 /// [`Resolvent::scratch`].
 pub struct ResolventScratch {
-    mtx: Mat<Complex64>,
-    y: Mat<Complex64>,
+    /// `xI - H`, row-major.
+    mtx: Vec<Complex64>,
+    /// The right-hand sides `Q^T B`, then the solution, row-major.
+    y: Vec<Complex64>,
 }
