@@ -95,6 +95,57 @@ fn tolerant_comparison_sees_what_it_must() {
     assert!(text_difference("| mpc | yes |", "| mpc | no |").is_some());
 }
 
+/// Issue 14's saturation criterion on a fresh run: the tuned design with the repetitive internal
+/// model (`tuned-repetitive`, or `tuned` when its best has the internal model itself) keeps the
+/// limit in the saturation event, its rollout remedy beats the paper's first-move QP (the limit
+/// cycle), and its MPC beats the clipped LQG matched to it: the saturation claim reproduced.
+fn assert_remedy_works_with_the_tuned_design(summary: &Value) {
+    let designs = summary["designs"].as_array().unwrap();
+    let has_internal_model = |d: &&Value| {
+        !d["summary"]["internal_model"]
+            .as_array()
+            .unwrap()
+            .is_empty()
+    };
+    let tuned = ["tuned-repetitive", "tuned"]
+        .iter()
+        .find_map(|name| {
+            designs
+                .iter()
+                .filter(has_internal_model)
+                .find(|d| d["design"] == *name)
+        })
+        .expect("a tuned design with the internal model");
+    let saturation = tuned["scenarios"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["scenario"] == "saturation")
+        .unwrap();
+    let rms = |controller: &str| {
+        saturation["controllers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["controller"] == controller)
+            .and_then(|c| c["rms_ratio"].as_f64())
+            .unwrap()
+    };
+    let (mpc, paper, lqg) = (rms("mpc"), rms("mpc-paper"), rms("lqg"));
+    assert!(
+        mpc < paper && mpc < lqg,
+        "saturation, {}: MPC {mpc}, paper's QP {paper}, clipped LQG {lqg}",
+        tuned["design"]
+    );
+    let claim = tuned["claims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["claim"].as_str().unwrap().contains("saturation event"))
+        .unwrap();
+    assert_eq!(claim["reproduced"], true, "{claim}");
+}
+
 #[test]
 fn committed_report_is_current() {
     let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports/paper");
@@ -108,6 +159,7 @@ fn committed_report_is_current() {
         serde_json::from_str(&fresh).unwrap(),
         serde_json::from_str(&kept).unwrap(),
     );
+    assert_remedy_works_with_the_tuned_design(&fv);
     if let Some(d) = json_difference(&fv, &kv, "") {
         panic!("reports/paper/summary.json {stale} (first difference {d})");
     }

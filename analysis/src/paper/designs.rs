@@ -1,4 +1,4 @@
-//! The three designs `avc paper` compares, each through every scenario with every controller:
+//! The designs `avc paper` compares, each through every scenario with every controller:
 //!
 //! - **rig setting** ([`Setting::Rig`], the report's main design): the paper's Table 1 on the
 //!   identified 6-state plant with the observer slowed (`rf = 2`, [`stages::SPILLOVER_SAFE_RF`]);
@@ -8,7 +8,12 @@
 //!   measures them ([`TUNE_PLANT`], [`TUNE_DISTURBANCE`]: random-phase multisines, 0–1000 Hz, by
 //!   the controller's own DAQ at the design's period, so the anti-aliasing filter, the delays and
 //!   what folds into the band are in the FRFs), the design plant identified in discrete time,
-//!   the base settings the rig setting's ([`stages::rig_config`]).
+//!   the base settings the rig setting's ([`stages::rig_config`]): the best design of all;
+//! - **tuned-repetitive**: the same search's best design with the repetitive internal model (the
+//!   paper's method), when the best of all has none. The tuner reports both (the internal model
+//!   is a trade-off, not a fixed choice), and only a design with an internal model has the
+//!   saturation limit cycle the rollout remedy exists for (`control::mpc::rollout`): this is the
+//!   tuned design the remedy is shown on.
 //!
 //! The PID gains of the rig setting serve every design (a baseline does not depend on the MPC);
 //! the LQG weight is matched to each design's MPC, as in the main study.
@@ -22,7 +27,7 @@ use crate::rig::config::RigConfig;
 use crate::rig::excitation::{Band, Grid};
 use crate::rig::measure::{ExcitationPath, Experiment, Rate, Signal};
 use crate::runs::RunSet;
-use crate::tune::{tune, TuneSettings};
+use crate::tune::{tune, TuneSettings, Tuned, NO_INTERNAL_MODEL};
 use avc_control::design::{DesignConfig, RepetitiveDesign};
 use avc_ident::spectral::FrfEstimate;
 
@@ -58,14 +63,16 @@ pub enum DesignChoice {
     Rig,
     Printed,
     Tuned,
+    TunedRepetitive,
 }
 
 impl DesignChoice {
     /// In the order of the report's tables.
-    pub const ALL: [DesignChoice; 3] = [
+    pub const ALL: [DesignChoice; 4] = [
         DesignChoice::Rig,
         DesignChoice::Printed,
         DesignChoice::Tuned,
+        DesignChoice::TunedRepetitive,
     ];
 
     /// The short name (`summary.json`, progress).
@@ -74,6 +81,7 @@ impl DesignChoice {
             DesignChoice::Rig => "rig",
             DesignChoice::Printed => "printed",
             DesignChoice::Tuned => "tuned",
+            DesignChoice::TunedRepetitive => "tuned-repetitive",
         }
     }
 
@@ -83,6 +91,7 @@ impl DesignChoice {
             DesignChoice::Rig => "rig setting (rf = 2)",
             DesignChoice::Printed => "paper's printed settings",
             DesignChoice::Tuned => "tuned (avc tune)",
+            DesignChoice::TunedRepetitive => "tuned with internal model (avc tune)",
         }
     }
 }
@@ -137,38 +146,36 @@ fn plant_label(p: &IdentifiedModel) -> String {
     )
 }
 
-/// The design `choice` on the study's identified models (the tuned one from its own
-/// measurements, [`tuned`], with the rig setting's settings as its base).
-pub fn candidate(
-    choice: DesignChoice,
+/// The hand-set design of `setting` on the study's identified models.
+pub fn hand_set(
+    setting: Setting,
     rig: &RigConfig,
     plant: &IdentifiedModel,
     dist: &IdentifiedModel,
 ) -> Result<Candidate, PaperError> {
-    let setting = match choice {
-        DesignChoice::Rig => Setting::Rig,
-        DesignChoice::Printed => Setting::Printed,
-        DesignChoice::Tuned => {
-            let generator = stages::disturbance_generator(&dist.model).map_err(|source| {
-                stages::StageError::Model {
-                    which: "disturbance generator",
-                    source,
-                }
-            })?;
-            return tuned(rig, &stages::rig_config(rig, &generator, Setting::Rig)?);
-        }
-    };
     let designed = stages::design_as(rig, &plant.model, &dist.model, setting)?;
     let settings = DesignSettings::of(&designed.design.config, plant_label(plant));
     Ok(Candidate {
-        choice,
+        choice: match setting {
+            Setting::Rig => DesignChoice::Rig,
+            Setting::Printed => DesignChoice::Printed,
+        },
         designed,
         settings,
     })
 }
 
-/// The tuned design (module docs): measure, tune, keep the best design of all.
-pub fn tuned(rig: &RigConfig, base: &DesignConfig) -> Result<Candidate, PaperError> {
+/// The tuned designs (module docs) from their own measurements, with the rig setting's settings
+/// (on the study's disturbance model `dist`) as their base: the best design of all, then the
+/// best with the repetitive internal model when the best of all has none and the search found
+/// one.
+pub fn tuned(rig: &RigConfig, dist: &IdentifiedModel) -> Result<Vec<Candidate>, PaperError> {
+    let generator =
+        stages::disturbance_generator(&dist.model).map_err(|source| stages::StageError::Model {
+            which: "disturbance generator",
+            source,
+        })?;
+    let base = stages::rig_config(rig, &generator, Setting::Rig)?;
     let plant = TUNE_PLANT.run(rig).map_err(stages::StageError::from)?;
     let dist = TUNE_DISTURBANCE
         .run(rig)
@@ -180,29 +187,40 @@ pub fn tuned(rig: &RigConfig, base: &DesignConfig) -> Result<Candidate, PaperErr
     let result = tune(
         plant.estimate.frf(),
         dist.estimate.frf(),
-        base,
+        &base,
         &settings,
         &|_, _| {},
     )?;
     let best = result.best();
-    let model = &result.models.plants[best.knobs.plant];
-    let mut described = DesignSettings::of(
-        &best.design.config,
-        format!(
-            "{} (fit {:.3}), discrete at {} s (control-rate multisine)",
-            model.label, model.fit, CONTROL_PERIOD_S
-        ),
-    );
-    described.predicted_attenuation_db = Some(best.evaluation.attenuation_db.clone());
-    described.predicted_worst_db = Some([best.evaluation.worst_db, best.evaluation.worst_hz]);
-    Ok(Candidate {
-        choice: DesignChoice::Tuned,
-        designed: Designed {
-            generator: result.models.generator.clone(),
-            design: best.design.clone(),
-        },
-        settings: described,
-    })
+    let repetitive = result
+        .per_internal_model
+        .iter()
+        .filter(|(im, _)| im != NO_INTERNAL_MODEL)
+        .find_map(|(_, t)| t.as_ref())
+        .filter(|_| best.knobs.internal_model == NO_INTERNAL_MODEL);
+    let described = |choice, t: &Tuned| {
+        let model = &result.models.plants[t.knobs.plant];
+        let mut settings = DesignSettings::of(
+            &t.design.config,
+            format!(
+                "{} (fit {:.3}), discrete at {} s (control-rate multisine)",
+                model.label, model.fit, CONTROL_PERIOD_S
+            ),
+        );
+        settings.predicted_attenuation_db = Some(t.evaluation.attenuation_db.clone());
+        settings.predicted_worst_db = Some([t.evaluation.worst_db, t.evaluation.worst_hz]);
+        Candidate {
+            choice,
+            designed: Designed {
+                generator: result.models.generator.clone(),
+                design: t.design.clone(),
+            },
+            settings,
+        }
+    };
+    let mut out = vec![described(DesignChoice::Tuned, best)];
+    out.extend(repetitive.map(|t| described(DesignChoice::TunedRepetitive, t)));
+    Ok(out)
 }
 
 /// A design through every scenario.

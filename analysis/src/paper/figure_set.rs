@@ -17,8 +17,8 @@ use crate::experiments::Scenario;
 use crate::figures::{Figure, FigureError};
 use crate::report::{
     closed_loop_coherence_figure, closed_loop_frf_figure, commands_figure, controller_frf_figure,
-    efforts_figure, estimation_error_figure, observer_error_figure, response_figure, PULSE_WINDOW,
-    SATURATION_WINDOW,
+    efforts_figure, estimation_error_figure, observer_error_figure, response_figure,
+    response_panels_figure, PULSE_WINDOW, SATURATION_WINDOW,
 };
 use std::path::{Path, PathBuf};
 
@@ -47,7 +47,7 @@ const fn spec(stem: &'static str, title: &'static str) -> FigureSpec {
 }
 
 /// Every figure, in the paper's order.
-pub const FIGURES: [FigureSpec; 24] = [
+pub const FIGURES: [FigureSpec; 25] = [
     spec(
         "fig03_plant_frf",
         "Fig. 3: plant FRF, measured vs identified (6 states)",
@@ -121,19 +121,23 @@ pub const FIGURES: [FigureSpec; 24] = [
     ),
     spec(
         "designs_closed_loop_frf",
-        "The three designs: closed-loop FRF shaker -> ldv with the MPC (random 0-800 Hz)",
+        "Every design: closed-loop FRF shaker -> ldv with the MPC (random 0-800 Hz)",
     ),
     spec(
         "designs_pulse_response",
-        "The three designs: pulse response with the MPC (first pulse)",
+        "Every design: pulse response with the MPC (first pulse)",
     ),
     spec(
         "designs_chirp_response",
-        "The three designs: chirp response with the MPC (1-250 Hz)",
+        "Every design: chirp response with the MPC (1-250 Hz)",
     ),
     spec(
         "designs_saturation_response",
-        "The three designs: saturation event with the MPC (hand-over where it has an internal model), 10 s",
+        "Every design: saturation event with the MPC (hand-over where it has an internal model), 10 s",
+    ),
+    spec(
+        "tuned_saturation_remedy",
+        "Tuned design with internal model: saturation event, rollout remedy vs the paper's QP vs clipped LQG",
     ),
 ];
 
@@ -169,6 +173,23 @@ fn designs(
         all.push((c.candidate.choice, o));
     }
     Ok(side_by_side(&all, Mpc))
+}
+
+/// The saturation event of the tuned design that has the repetitive internal model (the one
+/// the rollout remedy is for): `tuned-repetitive` when there is one, else `tuned` (its best
+/// has the internal model itself, or the search found no design with one:
+/// [`super::designs::tuned`]).
+fn tuned_repetitive_saturation<'a>(study: &'a Study) -> Result<&'a ScenarioOutcome, FigureError> {
+    let with = |choice| study.compared.iter().find(|c| c.candidate.choice == choice);
+    let c = with(DesignChoice::TunedRepetitive)
+        .or_else(|| with(DesignChoice::Tuned))
+        .ok_or_else(|| FigureError::NoData("no tuned design was run".into()))?;
+    ScenarioOutcome::find(&c.outcomes, Scenario::Saturation).ok_or_else(|| {
+        FigureError::NoData(format!(
+            "scenario `saturation` was not run for {}",
+            c.candidate.choice.name()
+        ))
+    })
 }
 
 /// The run names of a side-by-side set, in its order.
@@ -296,6 +317,12 @@ fn build(study: &Study, f: &FigureSpec) -> Result<Figure, FigureError> {
             let (set, _) = designs(study, Scenario::Saturation)?;
             response_figure(t, &set, &run_names(&set), sw)
         }
+        "tuned_saturation_remedy" => response_panels_figure(
+            t,
+            &tuned_repetitive_saturation(study)?.set,
+            &ControllerKind::names(&[Open, Lqg, Mpc, MpcPaper]),
+            sw,
+        ),
         other => Err(FigureError::BadParameter(format!(
             "unknown figure `{other}`"
         ))),

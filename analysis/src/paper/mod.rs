@@ -3,9 +3,10 @@
 //! design -> every closed-loop scenario -> evaluation -> figures and tables.
 //!
 //! - [`stages`]: measure, identify, design;
-//! - [`designs`]: the three designs compared — the rig setting (the report's main design), the
-//!   paper's printed settings, and `avc tune`'s design from control-rate multisine FRFs — each
-//!   through every scenario (`scenarios`: one scenario with every controller, timed);
+//! - [`designs`]: the designs compared — the rig setting (the report's main design), the
+//!   paper's printed settings, `avc tune`'s best design from control-rate multisine FRFs and its
+//!   best with the repetitive internal model — each through every scenario (`scenarios`: one
+//!   scenario with every controller, timed);
 //! - [`model_figures`]: Figs. 3–5, the singular values, the pole map;
 //! - [`figure_set`]: which figure shows what, under which file name;
 //! - the figures of one scenario's runs come from [`crate::report`] (also `avc report`);
@@ -27,10 +28,11 @@ pub mod stages;
 pub mod summary;
 
 use crate::experiments::{BaselineSettings, ExperimentContext, Scenario};
-use designs::{Compared, DesignChoice};
+use designs::Compared;
 pub use error::PaperError;
 pub use outcome::ScenarioOutcome;
 use scenarios::{run_one, Clock};
+use stages::Setting;
 use std::path::{Path, PathBuf};
 pub use summary::{LoopStepTime, StageTime, Timing};
 
@@ -83,7 +85,7 @@ pub fn run_paper(
     clock.lap("identify");
 
     progress("design", 0, 1);
-    let rig = designs::candidate(DesignChoice::Rig, &measured.config, &plant, &dist)?;
+    let rig = designs::hand_set(Setting::Rig, &measured.config, &plant, &dist)?;
     let designed = &rig.designed;
     progress("design", 1, 1);
     clock.lap("design");
@@ -106,21 +108,29 @@ pub fn run_paper(
         .map(|&s| run_one(&ctx, s, s.name(), &mut clock, progress))
         .collect::<Result<Vec<_>, _>>()?;
 
-    // the other two designs (module `designs`), through the same scenarios
+    // the other designs (module `designs`), through the same scenarios
+    progress("printed: design", 0, 1);
+    let mut candidates = vec![designs::hand_set(
+        Setting::Printed,
+        &measured.config,
+        &plant,
+        &dist,
+    )?];
+    progress("printed: design", 1, 1);
+    progress("tuned: design", 0, 1);
+    candidates.extend(designs::tuned(&measured.config, &dist)?);
+    progress("tuned: design", 1, 1);
+    clock.lap("alternative designs");
     let mut compared = Vec::new();
-    for choice in [DesignChoice::Printed, DesignChoice::Tuned] {
-        let stage = format!("{}: design", choice.name());
-        progress(&stage, 0, 1);
-        let candidate = designs::candidate(choice, &measured.config, &plant, &dist)?;
-        let design = &candidate.designed.design;
-        let alt = designs::context(&measured.config, design, &ctx)?;
+    for candidate in candidates {
+        let name = candidate.choice.name();
+        let alt = designs::context(&measured.config, &candidate.designed.design, &ctx)?;
         alt.lqg()?;
-        progress(&stage, 1, 1);
-        clock.lap(&stage);
+        clock.lap(&format!("{name}: baselines"));
         let outcomes = Scenario::ALL
             .iter()
             .map(|&s| {
-                let label = format!("{}: {}", choice.name(), s.name());
+                let label = format!("{name}: {}", s.name());
                 run_one(&alt, s, &label, &mut clock, progress)
             })
             .collect::<Result<Vec<_>, _>>()?;

@@ -40,7 +40,9 @@ pub mod search;
 pub mod settings;
 
 pub use models::{resonances, DesignModels};
-pub use search::{tune, Evaluation, Knobs, Reach, TuneProgress, TuneResult, Tuned, REACH_DB};
+pub use search::{
+    tune, Evaluation, Knobs, Reach, TuneProgress, TuneResult, Tuned, NO_INTERNAL_MODEL, REACH_DB,
+};
 pub use settings::{DesignBands, TuneSettings};
 
 use crate::paper::stages::StageError;

@@ -20,8 +20,10 @@ const RFS: [f64; 9] = [2.0, 2e-1, 2e-2, 2e-3, 2e-4, 2e-5, 2e-6, 2e-7, 2e-8];
 const MODE_WEIGHTS: [f64; 8] = [0.0, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6];
 /// Passes of the coordinate descent at most.
 const MAX_PASSES: usize = 4;
+/// The internal-model choice without an internal model (`Gamma = 1`).
+pub const NO_INTERNAL_MODEL: &str = "none";
 /// The internal-model choices: the paper's repetitive MPC and the MPC without it.
-pub const INTERNAL_MODELS: [&str; 2] = ["first-mode", "none"];
+pub const INTERNAL_MODELS: [&str; 2] = ["first-mode", NO_INTERNAL_MODEL];
 /// The violation of a design that meets the nominal bounds but not the robustness check (less
 /// than a nominally unstable one's 100).
 const ROBUST_VIOLATION: f64 = 50.0;
@@ -388,7 +390,7 @@ pub fn tune(
         &models.plants[0].model,
         &models.generator,
         &DesignConfig {
-            internal_model: "none".into(),
+            internal_model: NO_INTERNAL_MODEL.into(),
             ..base.clone()
         },
     )?;

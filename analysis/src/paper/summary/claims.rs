@@ -161,17 +161,24 @@ pub fn claims(scenarios: &[ScenarioSummary], design: &DesignSummary, u_max: f64)
                 let ratio = |c: &ControllerSummary| c.rms_ratio.unwrap_or(f64::NAN);
                 let less = ratio(l) > ratio(a) && ratio(l) > ratio(b);
                 let paper = find(scenarios, Scenario::Saturation, K::MpcPaper).map(|p| {
+                    let remedy = if design.internal_model.is_empty() {
+                        "this design has no internal model, so no limit cycle and no hand-over: \
+                         its MPC keeps the clamped QP move"
+                    } else {
+                        "the MPCs here use the rollout fallback under saturation"
+                    };
                     format!(
-                        "the MPCs here use the rollout fallback under saturation; with the \
+                        "{remedy}; with the \
                          paper's own formulation (first-move QP only, `mpc-paper`) the output \
                          RMS is {:.4} x open against the clipped LQG's {:.4}: {} (time at the \
                          limit {:.3} s, max |u_cmd| {:.1} V)",
                         ratio(p),
                         ratio(l),
-                        if ratio(p) < ratio(l) {
-                            "the claim holds with it too"
-                        } else {
-                            "the claim does not hold with it, only with the remedy"
+                        match (ratio(p) < ratio(l), less) {
+                            (true, true) => "the claim holds with it too",
+                            (true, false) => "the claim holds with it, not with the remedy",
+                            (false, true) => "the claim does not hold with it, only with the remedy",
+                            (false, false) => "the claim does not hold with it either",
                         },
                         p.saturation_s,
                         p.max_command_v

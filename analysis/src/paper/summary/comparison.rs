@@ -1,6 +1,6 @@
-//! The three designs of [`crate::paper::designs`] side by side: each design's settings, its
-//! every scenario's numbers and every claim decided on its runs (`summary.json` `designs`, the
-//! "Three designs" section of `summary.md`).
+//! The designs of [`crate::paper::designs`] side by side: each design's settings, its every
+//! scenario's numbers and every claim decided on its runs (`summary.json` `designs`, the
+//! "Designs compared" section of `summary.md`).
 
 use super::claims::{claims, find, Claim};
 use super::sections::{design_summary, scenario_summary, sig, DesignSummary, ScenarioSummary};
@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 /// One design's summary.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DesignComparison {
-    /// `rig`, `printed` or `tuned`.
+    /// `rig`, `printed`, `tuned` or `tuned-repetitive` ([`crate::paper::designs::DesignChoice`]).
     pub design: &'static str,
     pub label: &'static str,
     pub settings: DesignSettings,
@@ -70,16 +70,19 @@ fn ratio(x: Option<f64>) -> String {
     x.map_or_else(|| "-".into(), |v| format!("{v:.3}"))
 }
 
-/// The "Three designs" section of `summary.md`.
+/// The "Designs compared" section of `summary.md`.
 pub(super) fn comparison_markdown(w: &mut String, designs: &[DesignComparison]) {
     let _ = writeln!(
         w,
-        "## Three designs: the rig setting, the paper's printed settings, the tuned design\n\n\
+        "## Designs compared: the rig setting, the paper's printed settings, the tuned designs\n\n\
          The report above is the rig setting's. The paper's printed settings (Table 1, \
-         `rf = 2e-4`) run on the same identified models; the tuned design is `avc tune`'s, \
+         `rf = 2e-4`) run on the same identified models; the tuned design is `avc tune`'s best, \
          searched from control-rate multisine FRFs (0–1000 Hz, the README's pipeline) without \
-         the truth model. Every design runs every scenario with every controller (the PID gains \
-         are the rig setting's; the LQG is matched to each design's MPC).\n"
+         the truth model, and, when that best has no internal model, the same search's best with \
+         the repetitive internal model (the paper's method) beside it: only a design with one \
+         has the saturation limit cycle the rollout remedy is for. Every design runs every \
+         scenario with every controller (the PID gains are the rig setting's; the LQG is matched \
+         to each design's MPC).\n"
     );
     let _ = writeln!(
         w,
@@ -102,10 +105,10 @@ pub(super) fn comparison_markdown(w: &mut String, designs: &[DesignComparison]) 
             "| {} | {} | {} | {} | {:.4e} | {:.4e} | {} | {:.6} | {} |",
             d.label,
             s.plant_model,
-            if s.internal_model.is_empty() {
-                "none"
-            } else {
-                &s.internal_model
+            match d.summary.internal_model.join(", ") {
+                m if m.is_empty() => "none".to_string(),
+                m if m == s.internal_model => m,
+                m => format!("{m} ({})", s.internal_model),
             },
             s.gamma,
             s.r_weight,

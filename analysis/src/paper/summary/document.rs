@@ -63,7 +63,7 @@ impl Summary {
             designs.push(design_comparison(&c.candidate, &c.ctx, &c.outcomes)?);
         }
         Ok(Summary {
-            format: "avc-paper-summary-3",
+            format: "avc-paper-summary-4",
             identification: vec![ident_summary(plant, &truth), ident_summary(dist, &truth)],
             truth_modes: truth,
             design,
