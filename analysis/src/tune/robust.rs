@@ -14,9 +14,9 @@
 //! H'(f) = H(f) + G'(x) - G(x),    G(x) = sum_i R_i / (x - lambda_i),
 //! ```
 //!
-//! with `G'` the model with every oscillatory pole moved by the [`ModalPerturbation`]
-//! (natural frequency times `frequency_scale`, damping ratio times `damping_scale`, residues
-//! kept), `x = j 2 pi f` for a continuous model and `e^{j 2 pi f ts}` for a discrete one (its
+//! with `G'` the model with every structural mode (an oscillatory pole damped at most
+//! [`STRUCTURAL_ZETA`]) moved by the [`ModalPerturbation`] (natural frequency times
+//! `frequency_scale`, damping ratio times `damping_scale`, residues kept), `x = j 2 pi f` for a continuous model and `e^{j 2 pi f ts}` for a discrete one (its
 //! poles mapped through `s = ln(z) / ts`). What the model does not hold (the unmodelled
 //! dynamics, the signal chain, the noise) stays as measured. A candidate is robust when the
 //! loop predicted on each of [`ROBUST_CASES`] is stable.
@@ -51,14 +51,25 @@ pub const ROBUST_CASES: [ModalPerturbation; 3] = [
 /// Largest perturbed damping ratio (a pole stays oscillatory).
 const MAX_ZETA: f64 = 0.999;
 
+/// The largest damping ratio of a pole that counts as a structural mode and is moved. The
+/// uncertainty modelled is the beam's (its modes' frequencies and damping move with
+/// temperature, clamping, added mass: lightly damped poles, 0.35-0.94 % on the rig, below 5 %
+/// on treated structures), not the signal chain's: the identified whole-band model also holds
+/// poles for the anti-aliasing filter's phase (a 4th-order Butterworth has damping 0.38 and
+/// 0.92) and real poles, whose components do not drift by half. The rig's robustness scan
+/// (`rig::truth::ModalPerturbation`) moves the beam's modes only, the same set.
+pub const STRUCTURAL_ZETA: f64 = 0.2;
+
 /// A continuous pole `s` moved by `p`: `omega' = f omega`, `zeta' = d zeta` (capped below 1),
-/// on the same side of the real axis; a real pole is scaled by the frequency factor.
+/// on the same side of the real axis, when it is a structural mode ([`STRUCTURAL_ZETA`]); a
+/// real or a well-damped pole stays.
 fn perturbed_pole(s: Complex64, p: ModalPerturbation) -> Complex64 {
-    if s.im == 0.0 {
-        return s * p.frequency_scale;
+    let zeta = -s.re / s.norm();
+    if s.im == 0.0 || zeta > STRUCTURAL_ZETA {
+        return s;
     }
     let omega = s.norm() * p.frequency_scale;
-    let zeta = (-s.re / s.norm() * p.damping_scale).min(MAX_ZETA);
+    let zeta = (zeta * p.damping_scale).min(MAX_ZETA);
     Complex64::new(
         -zeta * omega,
         omega * (1.0 - zeta * zeta).sqrt() * s.im.signum(),
@@ -238,6 +249,26 @@ mod tests {
         // no perturbation: the FRF unchanged to rounding
         let same = perturbed_frf(&frf_of(&nominal, &freqs), &nominal, ModalPerturbation::NONE);
         assert!(max_relative(&same.unwrap(), &frf_of(&nominal, &freqs)) < 1e-9);
+    }
+
+    /// Only structural modes move: a real pole and a well-damped pair (the signal chain's
+    /// kind) stay where they are, a lightly damped pair moves.
+    #[test]
+    fn only_structural_modes_move() {
+        let p = ModalPerturbation {
+            frequency_scale: 1.05,
+            damping_scale: 0.5,
+        };
+        let pair = |hz: f64, zeta: f64| {
+            let w = 2.0 * PI * hz;
+            Complex64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
+        };
+        for s in [Complex64::new(-3000.0, 0.0), pair(800.0, 0.38), pair(800.0, 0.92)] {
+            assert_eq!(perturbed_pole(s, p), s);
+        }
+        let moved = perturbed_pole(pair(16.0, 0.0073), p);
+        let want = pair(16.0 * 1.05, 0.0073 * 0.5);
+        assert!((moved - want).norm() < 1e-9 * want.norm(), "{moved} vs {want}");
     }
 
     /// A discrete model is perturbed through `s = ln(z) / ts`: its moved FRF equals the FRF of
