@@ -263,12 +263,19 @@ mod tests {
             let w = 2.0 * PI * hz;
             Complex64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
         };
-        for s in [Complex64::new(-3000.0, 0.0), pair(800.0, 0.38), pair(800.0, 0.92)] {
+        for s in [
+            Complex64::new(-3000.0, 0.0),
+            pair(800.0, 0.38),
+            pair(800.0, 0.92),
+        ] {
             assert_eq!(perturbed_pole(s, p), s);
         }
         let moved = perturbed_pole(pair(16.0, 0.0073), p);
         let want = pair(16.0 * 1.05, 0.0073 * 0.5);
-        assert!((moved - want).norm() < 1e-9 * want.norm(), "{moved} vs {want}");
+        assert!(
+            (moved - want).norm() < 1e-9 * want.norm(),
+            "{moved} vs {want}"
+        );
     }
 
     /// A discrete model is perturbed through `s = ln(z) / ts`: its moved FRF equals the FRF of
