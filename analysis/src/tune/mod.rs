@@ -26,8 +26,8 @@
 //!    ones the smallest violation.
 //!    With [`TuneSettings::robust`] a design that meets these bounds must also stay stable on
 //!    the measured FRF with every mode's damping halved and the frequencies shifted by -5 / 0 /
-//!    +5 % ([`robust`]: the shift computed from the whole-band model), the descent continued
-//!    from the nominal optimum; without it the best designs are still checked and the verdict
+//!    +5 % ([`robust`]: the shift computed from the whole-band model), the robust descent run
+//!    on from the nominal optimum and from the start, the better kept; without it the best designs are still checked and the verdict
 //!    reported ([`Evaluation::unstable_perturbed`]).
 //! 4. **Reach** ([`Reach`]): each target mode the best design attenuates by less than
 //!    [`REACH_DB`] is searched alone (the same descent from the best design, that mode's

@@ -437,12 +437,17 @@ pub fn tune(
         .collect();
     let mut sweeps = Sweeps {
         done: 0,
-        total: starts.iter().map(|k| sweeps_of(k, settings)).sum(),
+        // one descent per start, three with the robustness check (below)
+        total: starts.iter().map(|k| sweeps_of(k, settings)).sum::<usize>()
+            * if settings.robust { 3 } else { 1 },
         evaluations: 0,
         progress,
     };
-    // the nominal optimum first, then (with the robustness check) the descent on from it: the
-    // robust design nearest to the nominal one, not a robust corner reached from the base
+    // the nominal optimum first; with the robustness check, the robust descent both on from it
+    // (the robust design nearest to the nominal one) and from the start, the better kept: from
+    // the nominal optimum the first move that makes the design robust can cost most of its
+    // attenuation (the 380 x 3.5 mm beam: +14.8 / +3.8 / +4.0 dB predicted from it, +24.2 /
+    // +10.8 / +11.6 from the start, both robust)
     let nominal_settings = TuneSettings {
         robust: false,
         ..settings.clone()
@@ -454,11 +459,17 @@ pub fn tune(
     let results: Vec<(Knobs, Evaluation)> = starts
         .into_iter()
         .map(|start| {
-            let (k, e) = nominal.descend(start, &mut sweeps);
+            let (k, e) = nominal.descend(start.clone(), &mut sweeps);
             if !settings.robust {
                 (k, e)
             } else {
-                problem.descend(k, &mut sweeps)
+                let near = problem.descend(k, &mut sweeps);
+                let fresh = problem.descend(start, &mut sweeps);
+                if fresh.1.better_than(&near.1) {
+                    fresh
+                } else {
+                    near
+                }
             }
         })
         .collect();

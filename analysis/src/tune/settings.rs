@@ -29,7 +29,8 @@ pub struct TuneSettings {
     pub mode_weights: bool,
     /// Whether a design must also stay stable on the measured FRF with the modes perturbed
     /// ([`super::robust::ROBUST_CASES`]: damping halved, frequencies -5 / 0 / +5 %); the
-    /// search then descends on from the nominal optimum to the nearest robust design.
+    /// search then descends on from the nominal optimum and again from the start, and keeps the
+    /// better robust design.
     pub robust: bool,
 }
 
