@@ -67,14 +67,6 @@ pub enum DesignChoice {
 }
 
 impl DesignChoice {
-    /// In the order of the report's tables.
-    pub const ALL: [DesignChoice; 4] = [
-        DesignChoice::Rig,
-        DesignChoice::Printed,
-        DesignChoice::Tuned,
-        DesignChoice::TunedRepetitive,
-    ];
-
     /// The short name (`summary.json`, progress).
     pub fn name(self) -> &'static str {
         match self {

@@ -176,13 +176,20 @@ fn designs(
 }
 
 /// The saturation event of the tuned design that has the repetitive internal model (the one
-/// the rollout remedy is for): `tuned-repetitive` when there is one, else `tuned` (its best
-/// has the internal model itself, or the search found no design with one:
-/// [`super::designs::tuned`]).
+/// the rollout remedy is for: `tuned-repetitive`, or `tuned` when its best has the internal
+/// model itself, [`super::designs::tuned`]); the best tuned design when the search found none
+/// with it.
 fn tuned_repetitive_saturation<'a>(study: &'a Study) -> Result<&'a ScenarioOutcome, FigureError> {
-    let with = |choice| study.compared.iter().find(|c| c.candidate.choice == choice);
-    let c = with(DesignChoice::TunedRepetitive)
-        .or_else(|| with(DesignChoice::Tuned))
+    let mut tuned = study.compared.iter().filter(|c| {
+        matches!(
+            c.candidate.choice,
+            DesignChoice::Tuned | DesignChoice::TunedRepetitive
+        )
+    });
+    let first = tuned.clone().next();
+    let c = tuned
+        .find(|c| !c.candidate.designed.design.aug.gamma.modes.is_empty())
+        .or(first)
         .ok_or_else(|| FigureError::NoData("no tuned design was run".into()))?;
     ScenarioOutcome::find(&c.outcomes, Scenario::Saturation).ok_or_else(|| {
         FigureError::NoData(format!(
