@@ -28,12 +28,30 @@ fn zero_near_50_hz(model: &avc_ident::lti::StateSpace) -> Complex64 {
         .unwrap()
 }
 
+/// The fit in dB of the printed line that starts with `prefix`: `... (-35.0 dB) ...`.
+fn overall_db(out: &str, prefix: &str) -> f64 {
+    let l = out
+        .lines()
+        .find(|l| l.trim_start().starts_with(prefix))
+        .expect(out);
+    l.split('(')
+        .nth(1)
+        .unwrap()
+        .split(" dB")
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
 /// The rig measurement (plant path, 0-250 Hz, 60 averages' worth of samples, seed 1):
 /// Hann H1 puts mode 1 at 0.851 % damping (truth 0.730 %); the LPM on the same record gets it
-/// within 5 % (0.7295 % measured). With one more mode than the band holds (order 8) and the ML
-/// refinement, the ldv/piezo2 zero pair near 50 Hz is in the left half plane within 5 % of the
-/// truth's (50.16 Hz vs 50.22 Hz measured; order 6 cannot place it: the truncated modes'
-/// residual is missing from a 6-state strictly proper model, see README).
+/// within 5 % (0.7295 % measured). The order-6 model refined by ML with D estimated puts the
+/// ldv/piezo2 zero pair near 50 Hz in the left half plane within 5 % of the truth's (50.17 Hz vs
+/// 50.22 Hz measured) and fits better than the subspace model it starts from: D carries the
+/// residual of the modes outside the band (about 0.005-0.007 m/s/V over the band on ldv/piezo2,
+/// nearly constant); with `--d-zero` that residual has nowhere to go and the pair moves to the
+/// right half plane (README).
 #[test]
 fn rig_record_through_lpm_gets_mode_1_damping_and_the_50_hz_zero() {
     let d = scratch("lpm_refine", "rig");
@@ -97,16 +115,15 @@ fn rig_record_through_lpm_gets_mode_1_damping_and_the_50_hz_zero() {
         "mode 1 damping {} vs truth {zeta1}",
         mode1.zeta
     );
-    let refined = d.join("m8.json");
+    let refined = d.join("m6_refined.json");
     let (code, out, err) = avc(&[
         "identify",
         "--frf",
         s(&lpm),
         "--order",
-        "8",
+        "6",
         "--fmax",
         "250",
-        "--d-zero",
         "--refine",
         "ml",
         "-o",
@@ -114,6 +131,10 @@ fn rig_record_through_lpm_gets_mode_1_damping_and_the_50_hz_zero() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("refinement (ML"), "{out}");
+    assert!(
+        overall_db(&out, "overall:") < overall_db(&out, "subspace model before"),
+        "{out}"
+    );
     let z = zero_near_50_hz(&read_model(&refined).unwrap());
     let zt = zero_near_50_hz(&truth.sys);
     assert!(z.re < 0.0, "zero {z} in the right half plane");
@@ -161,22 +182,8 @@ fn refine_ml_lowers_the_cost_on_the_rig_plant() {
         .map(|v| v.parse().unwrap())
         .collect();
     assert!(costs[1] < costs[0], "{line}");
-    let db = |prefix: &str| -> f64 {
-        let l = out
-            .lines()
-            .find(|l| l.trim_start().starts_with(prefix))
-            .expect(&out);
-        l.split('(')
-            .nth(1)
-            .unwrap()
-            .split(" dB")
-            .next()
-            .unwrap()
-            .parse()
-            .unwrap()
-    };
     assert!(
-        db("overall:") <= db("subspace model before refinement"),
+        overall_db(&out, "overall:") <= overall_db(&out, "subspace model before refinement"),
         "{out}"
     );
     assert!(out.contains("std [Hz]"), "{out}");
