@@ -7,7 +7,7 @@ use avc_ident::band::Band;
 use avc_ident::frf::Frf;
 use avc_ident::identify::{coherence_weights, identify, std_weights, Target};
 use avc_ident::import::read_frf;
-use avc_ident::lti::StateSpace;
+use avc_ident::lti::{Domain, StateSpace};
 use avc_ident::model_io::write_model;
 use avc_ident::refine::{refine, RefineOptions, Refined};
 use avc_ident::subspace::fit::{fit_report, to_db, FitReport};
@@ -184,6 +184,44 @@ fn print_zeros(model: &StateSpace) -> CmdResult {
     Ok(())
 }
 
+/// Zeros of channel `(i, j)` in the right half plane (upper half plane and real) at most
+/// `fmax_hz` from the origin.
+fn rhp_zeros_in_band(
+    model: &StateSpace,
+    i: usize,
+    j: usize,
+    fmax_hz: f64,
+) -> Result<Vec<f64>, Box<dyn std::error::Error>> {
+    Ok(channel_zeros(model, i, j)?
+        .into_iter()
+        .filter(|z| z.im >= 0.0 && z.re >= 0.0)
+        .map(|z| z.norm() / (2.0 * std::f64::consts::PI))
+        .filter(|&hz| hz <= fmax_hz)
+        .collect())
+}
+
+/// With `--d-zero` on a band-limited FRF the model has no place for the residual of the modes
+/// outside the band (nearly constant over the band: the D of a model that estimates it), and
+/// zeros between the modes can land in the right half plane. Names every channel whose in-band
+/// right-half-plane zeros the model with D estimated (`with_d`, same settings) does not have.
+fn print_residual_note(model: &StateSpace, with_d: &StateSpace, fmax_hz: f64) -> CmdResult {
+    for (i, y) in model.outputs().iter().enumerate() {
+        for (j, u) in model.inputs().iter().enumerate() {
+            let zero_d = rhp_zeros_in_band(model, i, j, fmax_hz)?;
+            let free_d = rhp_zeros_in_band(with_d, i, j, fmax_hz)?;
+            if zero_d.len() > free_d.len() {
+                let hz: Vec<String> = zero_d.iter().map(|f| format!("{f:.3} Hz")).collect();
+                println!(
+                    "note: {y}/{u}: right-half-plane zero(s) {} with D = 0; the same fit with D estimated (without --d-zero) has {} in the band: D carries the residual of the modes outside the band (keep --d-zero only for a strictly proper design plant)",
+                    hz.join(", "),
+                    free_d.len()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 fn print_refined(r: &Refined) {
     let dof = (r.residuals - r.params) as f64;
     println!(
@@ -324,6 +362,14 @@ pub fn run(a: Args) -> CmdResult {
         found.fit.clone()
     };
     print_summary(id, &model, &fit, &frf)?;
+    if a.d_zero && model.domain() == Domain::Continuous {
+        let mut with_d = options(&a);
+        with_d.feedthrough = Feedthrough::Estimate;
+        if let Ok(free) = identify(&frf, target, &with_d, weights.as_deref()) {
+            let fmax = frf.freqs_hz()[frf.nfreqs() - 1];
+            print_residual_note(&model, &free.model, fmax)?;
+        }
+    }
     let desc = format!(
         "{how} of {}: order {}, q = {}",
         a.frf.display(),

@@ -95,7 +95,7 @@ fn rig_record_through_lpm_gets_mode_1_damping_and_the_50_hz_zero() {
     let truth = TruthModel::new(&RigConfig::default()).unwrap();
     let zeta1 = truth.zeta[0];
     let model = d.join("m6.json");
-    let (code, _, err) = avc(&[
+    let (code, out, err) = avc(&[
         "identify",
         "--frf",
         s(&lpm),
@@ -108,6 +108,11 @@ fn rig_record_through_lpm_gets_mode_1_damping_and_the_50_hz_zero() {
         s(&model),
     ]);
     assert_eq!(code, 0, "{err}");
+    // D = 0 leaves the out-of-band residual no place: the right-half-plane pair is named.
+    assert!(
+        out.contains("note: ldv/piezo2: right-half-plane zero(s)"),
+        "{out}"
+    );
     let m6 = read_model(&model).unwrap();
     let mode1 = m6.modes().unwrap()[0];
     assert!(
