@@ -51,7 +51,9 @@ pub fn band_rms_ratio(
 
 /// The frequency bands within `band` in which the closed loop amplifies the open loop by more
 /// than `threshold_db` (e.g. the spillover of a PID above 400 Hz): each from its first to its
-/// last amplifying line, with the worst amplification in dB.
+/// last amplifying line, with the worst amplification in dB. The DC line is left out: a Welch
+/// estimate removes every segment's mean, so its ratio there is noise (a 380 x 3.5 mm beam's
+/// random test read +5.6 dB "at 0-0.06 Hz").
 pub fn amplification_bands(
     open: &Frf,
     closed: &Frf,
@@ -69,7 +71,7 @@ pub fn amplification_bands(
         .iter()
         .zip(open.h())
         .zip(closed.h())
-        .filter(|((f, _), _)| band.contains(**f))
+        .filter(|((f, _), _)| **f > 0.0 && band.contains(**f))
     {
         let (mo, mc) = (ho[io].norm(), hc[ic].norm());
         let db = if mo > 0.0 && mc > 0.0 {

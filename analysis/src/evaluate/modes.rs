@@ -141,30 +141,27 @@ pub fn attenuation_per_mode(
     modes_hz
         .iter()
         .zip(&basins)
-        .map(|(&f, &basin)| attenuation_at(open, closed, output, input, f, rel_window, basin))
+        .map(|(&f, &basin)| {
+            let window = (f * (1.0 - rel_window), f * (1.0 + rel_window));
+            attenuation_at(open, closed, output, input, f, window, basin)
+        })
         .collect()
 }
 
-/// [`attenuation_per_mode`] of one mode with its basin.
+/// [`attenuation_per_mode`] of one mode: the open-loop peak over `window`, the closed-loop one
+/// over its basin.
 fn attenuation_at(
     open: &Frf,
     closed: &Frf,
     output: &str,
     input: &str,
     f: f64,
-    rel_window: f64,
+    window: (f64, f64),
     (lo, hi): (f64, f64),
 ) -> Result<ModeAttenuation, EvalError> {
     let io = channel(open, "open loop", output, input)?;
     let ic = channel(closed, "closed loop", output, input)?;
-    let (fo, mo) = peak(
-        open,
-        "open loop",
-        io,
-        f,
-        f * (1.0 - rel_window),
-        f * (1.0 + rel_window),
-    )?;
+    let (fo, mo) = peak(open, "open loop", io, f, window.0, window.1)?;
     let (fc, mc) = coherent_peak(closed, ic, f, lo, hi)?;
     Ok(ModeAttenuation {
         freq_hz: f,
@@ -244,9 +241,9 @@ fn median_coherence(frf: &Frf, ij: (usize, usize), lo: f64, hi: f64) -> f64 {
 }
 
 /// Every mode of `modes_hz` with its open-loop coherence over `freq * (1 +- rel_window)`, whether
-/// it was excited ([`mode_excited`] with `excitation_hz`) and, for the excited ones, its
-/// [`attenuation_per_mode`] (the basin clipped to `excitation_hz` shrunk by
-/// [`BAND_EDGE_GUARD`] at each end).
+/// it was excited ([`mode_excited`] with `excitation_hz`, and inside that band shrunk by
+/// [`BAND_EDGE_GUARD`] at each end) and, for the excited ones, its [`attenuation_per_mode`]
+/// (the open-loop window and the basin clipped to the shrunk band).
 pub fn judge_modes(
     open: &Frf,
     closed: &Frf,
@@ -264,19 +261,26 @@ pub fn judge_modes(
         .map(|(&f, &basin)| {
             let open_coherence =
                 median_coherence(open, io, f * (1.0 - rel_window), f * (1.0 + rel_window));
-            let excited = mode_excited(f, excitation_hz, open_coherence);
-            // the basin within the excitation, away from its edges (beyond them the FRF is
-            // noise; at them a chirp's spectrum ripples and a noise filter rolls off)
-            let basin = match excitation_hz {
+            // the windows within the excitation, away from its edges (beyond them the FRF is
+            // noise; at them a chirp's spectrum ripples and a noise filter rolls off); a mode
+            // beyond the guarded edges is not judged (the 790.7 Hz mode of a steel beam under a
+            // 0-800 Hz excitation: its open-loop window reached a 825.9 Hz line of noise)
+            let (lo, hi) = match excitation_hz {
                 Some(band) => (
-                    basin.0.max(band.lo_hz() * (1.0 + BAND_EDGE_GUARD)),
-                    basin.1.min(band.hi_hz() / (1.0 + BAND_EDGE_GUARD)),
+                    band.lo_hz() * (1.0 + BAND_EDGE_GUARD),
+                    band.hi_hz() / (1.0 + BAND_EDGE_GUARD),
                 ),
-                None => basin,
+                None => (0.0, f64::INFINITY),
             };
+            let excited = mode_excited(f, excitation_hz, open_coherence) && f >= lo && f <= hi;
+            let window = (
+                (f * (1.0 - rel_window)).max(lo),
+                (f * (1.0 + rel_window)).min(hi),
+            );
+            let basin = (basin.0.max(lo), basin.1.min(hi));
             let attenuation = if excited {
                 Some(attenuation_at(
-                    open, closed, output, input, f, rel_window, basin,
+                    open, closed, output, input, f, window, basin,
                 )?)
             } else {
                 None

@@ -190,6 +190,31 @@ fn a_mode_outside_the_excitation_gets_no_number() {
     .unwrap();
     assert!(m.iter().all(|r| r.attenuation.is_some()));
     assert!(judge_modes(&open, &closed, "y", "d", &[900.0], 0.05, chirp).is_ok());
+    // A mode within the guard of the band's end is not judged (its window would reach past
+    // the excitation), one just inside is.
+    let m = judge_modes(
+        &open,
+        &closed,
+        "y",
+        "d",
+        &[16.0],
+        0.05,
+        Some(band(0.0, 16.5)),
+    )
+    .unwrap();
+    assert!(!m[0].excited && m[0].attenuation.is_none(), "{:?}", m[0]);
+    let m = judge_modes(
+        &open,
+        &closed,
+        "y",
+        "d",
+        &[16.0],
+        0.05,
+        Some(band(0.0, 17.0)),
+    )
+    .unwrap();
+    let a = m[0].attenuation.expect("judged");
+    assert!(a.open_peak_hz <= 17.0 / (1.0 + BAND_EDGE_GUARD), "{a:?}");
     // The band of the ratios: the excitation within the FRF band.
     let frf_band = band(0.125, 499.0);
     assert_eq!(judged_band(frf_band, chirp).unwrap(), band(6.0, 25.0));
@@ -233,4 +258,26 @@ fn saturation_and_statistics() {
     assert_eq!((st.mean, st.std, st.max_abs), (0.0, 1.0, 1.0));
     assert!((rms(&[3.0, -3.0]).unwrap() - 3.0).abs() < 1e-15);
     assert!(rms(&[]).is_err());
+}
+
+/// The DC line of a Welch estimate (segment means removed) never counts as amplification.
+#[test]
+fn the_dc_line_is_not_an_amplification_band() {
+    let f = vec![0.0, 1.0, 2.0];
+    let frf = |dc: f64| {
+        Frf::new(
+            f.clone(),
+            vec!["y".into()],
+            vec!["d".into()],
+            [dc, 1.0, 1.0]
+                .iter()
+                .map(|&x| Mat::from_fn(1, 1, |_, _| Complex64::new(x, 0.0)))
+                .collect(),
+            None,
+        )
+        .unwrap()
+    };
+    let (open, closed) = (frf(1e-3), frf(1.0));
+    let amp = amplification_bands(&open, &closed, "y", "d", 3.0, band(0.0, 2.0)).unwrap();
+    assert!(amp.is_empty(), "{amp:?}");
 }
