@@ -7,7 +7,9 @@
 //!    identified (McKelvey–Akçay–Ljung, continuous, `D = 0`, through
 //!    [`crate::paper::stages::identify`]) on two bands: the target band (up to halfway to the
 //!    next resonance: `2 n` states for its `n` resonances, the paper's model) and the whole
-//!    measured band (`2 n` states for all its resonances), so the design model can contain what
+//!    measured band (`2 n` states for all its resonances or more, the lowest order whose fit is
+//!    within 6 dB of the best up to 8 states more: [`models::whole_band_plant`]; the chain's
+//!    dynamics and the modes folded by the sampling need states), so the design model can contain what
 //!    the signal chain does to the phase up to the last mode; the disturbance generator is
 //!    identified from the disturbance FRF the same way (paper section 3: 12 states).
 //! 2. **Search** ([`search`]): coordinate descent, deterministic, over the settings that shape
@@ -16,8 +18,10 @@
 //!    mode ([`avc_control::modal_weights`]) — from the base configuration, for each design model
 //!    and for each internal-model choice (`first-mode`, the paper's repetitive MPC, and `none`).
 //!    Each sweep tries every value of one setting with the others fixed (the candidates of a
-//!    sweep are evaluated in parallel) and keeps the best; it stops when a full pass changes
-//!    nothing.
+//!    sweep are evaluated in parallel) and keeps the best; when a full pass changes nothing, the
+//!    pairs of gamma, the input weight and `rf` are swept together (a faster observer that
+//!    breaks the waterbed bound alone can keep it with less gain), and it stops when those
+//!    change nothing either.
 //! 3. **Objective**: a design is *feasible* when the predicted loop is stable (generalised
 //!    Nyquist), its return-difference margin `sigma_min(I - L)` is at least
 //!    [`TuneSettings::margin`], and no line of the judged band amplifies by more than
@@ -31,7 +35,9 @@
 //!    reported ([`Evaluation::unstable_perturbed`]).
 //! 4. **Reach** ([`Reach`]): each target mode the best design attenuates by less than
 //!    [`REACH_DB`] is searched alone (the same descent from the best design, that mode's
-//!    attenuation maximised under the same bounds): a mode even that cannot lift to
+//!    attenuation maximised under the same bounds); a design found there that is better for all
+//!    the target modes (the max-min objective has ridges a coordinate descent does not cross)
+//!    starts a new main descent, at most twice. A mode even that cannot lift to
 //!    [`REACH_DB`] is named out of reach of the bench; otherwise it was traded for the others.
 
 pub mod models;

@@ -12,12 +12,26 @@ use serde::Serialize;
 
 /// `gamma` values tried (the prescribed degree of stability, eq. 18).
 const GAMMAS: [f64; 6] = [0.95, 0.98, 0.99, 0.995, 0.998, 0.999];
-/// Factors on the base configuration's `r_weight`.
-const R_SCALES: [f64; 9] = [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0];
-/// Observer measurement weights `rf` tried (the paper: 2e-4).
-const RFS: [f64; 9] = [2.0, 2e-1, 2e-2, 2e-3, 2e-4, 2e-5, 2e-6, 2e-7, 2e-8];
+/// Factors on the base configuration's `r_weight` (down to 1e-5: the former lower end 1e-3 was
+/// where descents stopped on the short beams).
+const R_SCALES: [f64; 11] = [
+    1e-5, 1e-4, 0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0,
+];
+/// Observer measurement weights `rf` tried (the paper: 2e-4; down to 2e-12, below the base
+/// process-noise weights: a third mode near the anti-aliasing corner needs an observer that
+/// fast, rf 2e-9 on a 260 x 3.5 mm beam with its third mode at 693 Hz).
+const RFS: [f64; 13] = [
+    2.0, 2e-1, 2e-2, 2e-3, 2e-4, 2e-5, 2e-6, 2e-7, 2e-8, 2e-9, 2e-10, 2e-11, 2e-12,
+];
 /// Output weights tried per design-plant mode ([`avc_control::modal_weights`]).
-const MODE_WEIGHTS: [f64; 8] = [0.0, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6];
+const MODE_WEIGHTS: [f64; 10] = [0.0, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8];
+/// The pairs of settings (gamma 0, input weight 1, `rf` 2) a stalled descent moves together: the
+/// observer's speed against the controller's gain and the degree of stability (one alone can
+/// leave the waterbed bound, both together stay inside it).
+const PAIRS: [(usize, usize); 3] = [(0, 1), (0, 2), (1, 2)];
+/// Rounds of the reach search feeding a better design back to the main descent, at most (the
+/// reach is asked once more after the last).
+const REACH_ROUNDS: usize = 2;
 /// Passes of the coordinate descent at most.
 const MAX_PASSES: usize = 4;
 /// The internal-model choice without an internal model (`Gamma = 1`).
@@ -300,27 +314,66 @@ impl Problem<'_> {
         for _ in 0..MAX_PASSES {
             let mut changed = false;
             for dim in 0..dims {
-                let list: Vec<Knobs> = neighbours(&cur, dim)
-                    .into_iter()
-                    .filter(|k| *k != cur)
-                    .collect();
-                let evals = self.evaluate_all(&list);
-                sweeps.evaluations += list.len();
-                for (k, e) in list.into_iter().zip(evals) {
-                    if e.better_than(&cur_eval) {
-                        cur = k;
-                        cur_eval = e;
-                        changed = true;
-                    }
+                let list = neighbours(&cur, dim);
+                changed |= self.take_best(list, &mut cur, &mut cur_eval, sweeps);
+            }
+            if !changed {
+                // stalled on single settings: the pairs of the loop-wide settings, moved together
+                for (d1, d2) in PAIRS {
+                    let list: Vec<Knobs> = neighbours(&cur, d1)
+                        .iter()
+                        .flat_map(|k| neighbours(k, d2))
+                        .collect();
+                    changed |= self.take_best(list, &mut cur, &mut cur_eval, sweeps);
                 }
-                sweeps.done += 1;
-                (sweeps.progress)(sweeps.done.min(sweeps.total), sweeps.total);
             }
             if !changed {
                 break;
             }
         }
         (cur, cur_eval)
+    }
+}
+
+impl Problem<'_> {
+    /// The design of `k` with its evaluation `e` and the perturbed-stability verdict; `None` when
+    /// it cannot be designed.
+    fn tuned(&self, k: &Knobs, e: &Evaluation) -> Option<Tuned> {
+        let design = self.design(k).ok()?;
+        let mut evaluation = e.clone();
+        evaluation
+            .unstable_perturbed
+            .get_or_insert_with(|| self.unstable_perturbed(&design));
+        Some(Tuned {
+            knobs: k.clone(),
+            design,
+            evaluation,
+        })
+    }
+
+    /// Evaluate the candidates of one sweep (those different from `cur`) and move `cur` to the
+    /// best if it is better; true when it moved.
+    fn take_best(
+        &self,
+        list: Vec<Knobs>,
+        cur: &mut Knobs,
+        cur_eval: &mut Evaluation,
+        sweeps: &mut Sweeps,
+    ) -> bool {
+        let list: Vec<Knobs> = list.into_iter().filter(|k| k != cur).collect();
+        let evals = self.evaluate_all(&list);
+        sweeps.evaluations += list.len();
+        let mut changed = false;
+        for (k, e) in list.into_iter().zip(evals) {
+            if e.better_than(cur_eval) {
+                *cur = k;
+                *cur_eval = e;
+                changed = true;
+            }
+        }
+        sweeps.done += 1;
+        (sweeps.progress)(sweeps.done.min(sweeps.total), sweeps.total);
+        changed
     }
 }
 
@@ -336,7 +389,7 @@ fn dimensions(k: &Knobs, settings: &TuneSettings) -> usize {
 
 /// The sweeps of a descent from `k` at most.
 fn sweeps_of(k: &Knobs, settings: &TuneSettings) -> usize {
-    MAX_PASSES * dimensions(k, settings)
+    MAX_PASSES * (dimensions(k, settings) + PAIRS.len())
 }
 
 /// The values of setting `dim` around `k` (`dim` 0: gamma, 1: r_scale, 2: rf, 3..: mode weights).
@@ -482,17 +535,7 @@ pub fn tune(
             }
         }
         let tuned = match best {
-            Some((k, e)) if e.failure.is_none() => problem.design(k).ok().map(|design| {
-                let mut evaluation = e.clone();
-                evaluation
-                    .unstable_perturbed
-                    .get_or_insert_with(|| problem.unstable_perturbed(&design));
-                Tuned {
-                    knobs: k.clone(),
-                    design,
-                    evaluation,
-                }
-            }),
+            Some((k, e)) if e.failure.is_none() => problem.tuned(k, e),
             _ => None,
         };
         per_internal_model.push((im.to_string(), tuned));
@@ -533,32 +576,54 @@ pub fn tune(
             min_margin: settings.margin,
         });
     }
-    let chosen = chosen.as_ref().expect("the best choice has a design");
-    let weak: Vec<usize> = (0..e.attenuation_db.len())
-        .filter(|&j| e.attenuation_db[j] < REACH_DB)
-        .collect();
-    sweeps.total = sweeps.done + weak.len() * sweeps_of(&chosen.knobs, settings);
-    let reach = weak
-        .into_iter()
-        .map(|j| {
-            let alone = Problem {
-                focus: Some(j),
-                ..problem
-            };
-            let (_, a) = alone.descend(chosen.knobs.clone(), &mut sweeps);
-            let alone_db = if a.feasible {
-                a.attenuation_db[j]
-            } else {
-                e.attenuation_db[j]
-            };
-            Reach {
-                mode_hz: models.target_modes_hz[j],
-                attenuation_db: e.attenuation_db[j],
-                alone_db,
-                alone_modes_db: a.attenuation_db,
-            }
-        })
-        .collect();
+    let mut chosen = chosen.clone().expect("the best choice has a design");
+    // a weak mode's own search can end on a design that is better for all target modes (the
+    // max-min objective has ridges a coordinate descent does not cross): the main descent then
+    // continues from it, and the reach is asked again, at most REACH_ROUNDS times
+    let mut reach = Vec::new();
+    for round in 0..=REACH_ROUNDS {
+        let e = chosen.evaluation.clone();
+        let weak: Vec<usize> = (0..e.attenuation_db.len())
+            .filter(|&j| e.attenuation_db[j] < REACH_DB)
+            .collect();
+        sweeps.total = sweeps.done + weak.len() * sweeps_of(&chosen.knobs, settings);
+        let mut better: Option<(Knobs, Evaluation)> = None;
+        reach = weak
+            .into_iter()
+            .map(|j| {
+                let alone = Problem {
+                    focus: Some(j),
+                    ..problem
+                };
+                let (k, a) = alone.descend(chosen.knobs.clone(), &mut sweeps);
+                let overall = problem.evaluate(&k);
+                if overall.better_than(better.as_ref().map_or(&e, |b| &b.1)) {
+                    better = Some((k, overall));
+                }
+                Reach {
+                    mode_hz: models.target_modes_hz[j],
+                    attenuation_db: e.attenuation_db[j],
+                    alone_db: if a.feasible {
+                        a.attenuation_db[j]
+                    } else {
+                        e.attenuation_db[j]
+                    },
+                    alone_modes_db: a.attenuation_db,
+                }
+            })
+            .collect();
+        let Some((k, _)) = better.filter(|_| round < REACH_ROUNDS) else {
+            break;
+        };
+        sweeps.total += sweeps_of(&k, settings);
+        let (k, e) = problem.descend(k, &mut sweeps);
+        match problem.tuned(&k, &e) {
+            Some(t) => chosen = t,
+            None => break,
+        }
+        per_internal_model[best].1 = Some(chosen.clone());
+        reach.clear();
+    }
     progress(sweeps.total, sweeps.total);
     let evaluations = sweeps.evaluations;
     Ok(TuneResult {
@@ -663,6 +728,16 @@ mod tests {
         for m in &r.reach {
             assert!(m.alone_db >= m.attenuation_db - 1e-9, "{m:?}");
             assert_eq!(m.alone_modes_db.len(), e.attenuation_db.len());
+            // a feasible design the reach found (it lifted the mode) that is better for all
+            // target modes would have become the best and restarted the descent: none is
+            if m.alone_db > m.attenuation_db + 1e-9 {
+                let alone_min = m
+                    .alone_modes_db
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min);
+                assert!(alone_min <= e.min_attenuation_db + 1e-6, "{m:?} vs {e:?}");
+            }
         }
     }
 
