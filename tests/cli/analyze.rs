@@ -2,18 +2,13 @@
 //! seeded noise (open loop) and the same resonance with ten times the damping and a clipped
 //! actuator signal ("controlled"); plus a bad-input case.
 
-use crate::common::{assert_refused, avc, scratch};
+use crate::common::{assert_refused, avc};
 use avc_analysis::runs::{write_runs, Manifest, RunSet};
 use avc_ident::record::TimeRecord;
-use std::path::PathBuf;
 
 const FS: f64 = 1000.0;
 const MODE_HZ: f64 = 50.0;
 const U_MAX: f64 = 200.0;
-
-fn dir(name: &str) -> PathBuf {
-    scratch("analyze_cli", name)
-}
 
 /// Uniform noise in [-0.5, 0.5) from a fixed-seed LCG.
 fn noise(n: usize, seed: u64) -> Vec<f64> {
@@ -89,7 +84,7 @@ fn attenuation_rms_ratio_and_saturation() {
             ("damped".into(), record(&d, controlled, u1)),
         ],
     };
-    let runs = dir("ok");
+    let runs = crate::common::scratch("analyze_cli", "ok");
     write_runs(&set, &runs).unwrap();
     let out = runs.join("results.json");
     let o = avc(&[
@@ -139,7 +134,7 @@ fn attenuation_rms_ratio_and_saturation() {
 
 #[test]
 fn missing_runs_directory_is_one_line_exit_2() {
-    let d = dir("bad");
+    let d = crate::common::scratch("analyze_cli", "bad");
     let out = d.join("results.json");
     let o = avc(&[
         "analyze",

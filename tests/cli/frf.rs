@@ -4,13 +4,6 @@
 use crate::common::{assert_refused, avc};
 use avc_ident::frf::read_frf;
 use avc_ident::record::{write_record, TimeRecord};
-use std::path::PathBuf;
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc_frf_cli_{}_{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// A deterministic broadband signal (a fixed LCG) and a response delayed by 3 samples and halved.
 fn record(n: usize) -> TimeRecord {
@@ -34,7 +27,7 @@ fn record(n: usize) -> TimeRecord {
 
 #[test]
 fn estimates_a_delay_and_reports_averages() {
-    let d = dir("ok");
+    let d = crate::common::scratch("frf_cli", "ok");
     let input = d.join("rec.csv");
     write_record(&record(4000), &input, &[]).unwrap();
     let out = d.join("frf.csv");
@@ -108,7 +101,7 @@ fn estimates_a_delay_and_reports_averages() {
 
 /// Run `avc frf` on `csv` with `extra` arguments; expect exit 2 and a message containing `needle`.
 fn fails(name: &str, csv: &str, extra: &[&str], needle: &str) {
-    let d = dir(name);
+    let d = crate::common::scratch("frf_cli", name);
     let input = d.join("rec.csv");
     std::fs::write(&input, csv).unwrap();
     let out = d.join("frf.csv");
@@ -206,7 +199,7 @@ fn bad_input_exits_2_with_a_named_problem() {
 /// Welch standard deviation to an H1 file.
 #[test]
 fn lpm_estimates_the_delay_without_leakage_and_writes_std() {
-    let d = dir("lpm");
+    let d = crate::common::scratch("frf_cli", "lpm");
     let input = d.join("rec.csv");
     write_record(&record(4000), &input, &[]).unwrap();
     let out = d.join("frf.csv");

@@ -3,11 +3,6 @@
 use std::path::{Path, PathBuf};
 
 /// A scratch directory unique to this test.
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc-identify-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// FRF CSV of two modes (16 and 77 Hz), outputs `ldv`, inputs `piezo1`, `shaker`, on `lines`
 /// lines from 0 to 250 Hz; `edit` may alter the rows.
@@ -51,7 +46,7 @@ fn avc(args: &[&str]) -> (i32, String, String) {
 
 #[test]
 fn identifies_two_modes_and_writes_a_model() {
-    let dir = scratch("good");
+    let dir = crate::common::scratch("identify", "good");
     let frf = write_frf(&dir, 501, |_, _| {});
     let model = dir.join("model.json");
     let (code, stdout, stderr) = avc(&[
@@ -108,7 +103,7 @@ fn fails(args: &[&str], needle: &str) {
 
 #[test]
 fn bad_input_exits_2() {
-    let dir = scratch("bad");
+    let dir = crate::common::scratch("identify", "bad");
     let out = dir.join("model.json");
     let out = out.to_str().unwrap();
     let good = write_frf(&dir, 501, |_, _| {});
@@ -126,7 +121,7 @@ fn bad_input_exits_2() {
     run("4", &["--domain", "discrete"], "needs --ts");
     run("4", &["--weight", "coherence"], "no .coh columns");
 
-    let nan = scratch("nan");
+    let nan = crate::common::scratch("identify", "nan");
     let path = write_frf(&nan, 101, |k, row| {
         if k == 7 {
             row[1] = "NaN".into();
@@ -144,7 +139,7 @@ fn bad_input_exits_2() {
         ],
         "not finite",
     );
-    let dup = scratch("dup");
+    let dup = crate::common::scratch("identify", "dup");
     let path = write_frf(&dup, 101, |k, row| {
         if k == 9 {
             row[0] = "1e0".into();

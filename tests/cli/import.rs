@@ -4,18 +4,11 @@
 //! the subspace issue: FRF from the MAT recording, then `identify --order auto`.
 
 use avc_ident::frf::{read_frf, Frf};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 fn data(rel: &str) -> String {
     format!("{}/ident/tests/data/{rel}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc-import-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// Run `avc`, assert success, return stdout.
@@ -52,7 +45,7 @@ fn assert_same_frf(a: &Frf, b: &Frf, tol: f64) {
 
 #[test]
 fn frf_reads_uff_time_records_like_their_csv() {
-    let dir = scratch("frf_uff");
+    let dir = crate::common::scratch("import", "frf_uff");
     let uff = data("uff/mpstd_trimmed.uff");
     let csv = dir.join("mpstd.csv");
     avc(&["convert", &uff, s(&csv)]);
@@ -102,7 +95,7 @@ fn frf_reads_uff_time_records_like_their_csv() {
 
 #[test]
 fn frf_reads_a_dspace_mat_struct() {
-    let dir = scratch("frf_mat");
+    let dir = crate::common::scratch("import", "frf_mat");
     let mat = data("mat/dspace_run.mat");
     let out = dir.join("frf.csv");
     let stdout = avc(&[
@@ -134,7 +127,7 @@ const DAISY_MODES_HZ: [f64; 14] = [
 
 #[test]
 fn daisy_subframe_from_mat_to_modes_and_via_uff() {
-    let dir = scratch("daisy");
+    let dir = crate::common::scratch("import", "daisy");
     let mat = data("mat/flexible_structure_dat.mat");
     let frf = dir.join("daisy_frf.csv");
     // Columns 1-2: shaker forces; 3-30: accelerations. Five accelerometers spread over the frame.
@@ -224,7 +217,7 @@ fn daisy_subframe_from_mat_to_modes_and_via_uff() {
 
 #[test]
 fn analyze_reads_mat_and_uff_runs() {
-    let dir = scratch("analyze");
+    let dir = crate::common::scratch("import", "analyze");
     let runs = dir.join("runs");
     std::fs::create_dir_all(&runs).unwrap();
     let mat = data("mat/dspace_run.mat");

@@ -2,16 +2,10 @@
 //! `avc: <file>...` on stderr, never panic, and create or change no output file.
 
 use crate::common::{assert_refused, avc};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 /// A fresh folder for one case.
-fn case_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc_malformed_{}_{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// Names of the files in `dir`, sorted.
 fn listing(dir: &Path) -> Vec<String> {
@@ -47,7 +41,7 @@ fn refuse_files(
     out_file: &str,
     existing_out: Option<&[u8]>,
 ) -> String {
-    let dir = case_dir(name);
+    let dir = crate::common::scratch("malformed", name);
     for (file, input) in files {
         std::fs::write(dir.join(file), input).unwrap();
     }
@@ -109,7 +103,7 @@ fn good_uff() -> String {
 
 #[test]
 fn the_valid_uff_template_converts() {
-    let dir = case_dir("good_uff");
+    let dir = crate::common::scratch("malformed", "good_uff");
     let inp = dir.join("h.uff");
     std::fs::write(&inp, good_uff()).unwrap();
     let out = dir.join("h.csv");

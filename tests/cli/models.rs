@@ -3,12 +3,6 @@
 use crate::common::{assert_refused, avc, root};
 use std::path::{Path, PathBuf};
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc_cli_models_{}_{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
@@ -50,7 +44,7 @@ fn inspect_reports_the_appendix_a_modes() {
 
 #[test]
 fn c2d_writes_a_discrete_model() {
-    let d = scratch("c2d");
+    let d = crate::common::scratch("models", "c2d");
     let out_path = d.join("plant_d.json");
     let plant = root().join("datasets/appendix_a/plant.json");
     let out = avc(&[
@@ -100,7 +94,7 @@ fn c2d_writes_a_discrete_model() {
 
 #[test]
 fn bad_models_fail_with_one_line_naming_file_and_field() {
-    let d = scratch("bad");
+    let d = crate::common::scratch("models", "bad");
     let cases: &[(&str, &str, &[&str])] = &[
         (
             "dims.json",
@@ -168,7 +162,7 @@ fn inspect_prints_the_units_of_measurement_files() {
         "{out}"
     );
     // Through CSV (the unit label kept in `# unit.` comments) and back to UFF.
-    let d = scratch("inspect_units");
+    let d = crate::common::scratch("models", "inspect_units");
     let (csv, uff) = (d.join("acc.csv"), d.join("acc.uff"));
     for (from, to) in [(&mpstd, &csv), (&csv, &uff)] {
         let _ = std::fs::remove_file(to);

@@ -15,13 +15,6 @@ fn avc(args: &[&str]) -> Output {
         .unwrap()
 }
 
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc_predict_cli_{}_{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
@@ -72,14 +65,15 @@ fn predicts_flags_the_fast_observer_and_names_bad_inputs() {
         1,
     );
     assert_ne!(rig, no_filter);
-    let rig_path = dir("rig").join("no_filter.toml");
+    let rig_dir = crate::common::scratch("predict_cli", "rig");
+    let rig_path = rig_dir.join("no_filter.toml");
     std::fs::write(&rig_path, no_filter).unwrap();
     for (rf, rig_file, rig_stable) in [
         ("2.0", None, true),
         ("2e-4", None, true),
         ("2e-4", Some(&rig_path), false),
     ] {
-        let d = dir(&format!("rf{rf}{}", rig_file.is_some()));
+        let d = crate::common::scratch("predict_cli", &format!("rf{rf}{}", rig_file.is_some()));
         let design = design(&d, rf);
         let out = d.join("out");
         let mut args = vec![
@@ -123,7 +117,7 @@ fn predicts_flags_the_fast_observer_and_names_bad_inputs() {
         assert!(stdout.contains(if rig_stable { "stable" } else { "UNSTABLE" }));
     }
 
-    let d = dir("errors");
+    let d = crate::common::scratch("predict_cli", "errors");
     let design = design(&d, "2.0");
     let out = d.join("out");
     let args = |frf: &Path, dist: Option<&Path>| {

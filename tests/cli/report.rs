@@ -5,18 +5,10 @@
 use crate::common::{assert_refused, avc};
 use avc_analysis::runs::{write_runs, Manifest, RunSet};
 use avc_ident::record::TimeRecord;
-use std::path::PathBuf;
 use std::process::Output;
 
 const FS: f64 = 1000.0;
 const MODE_HZ: f64 = 50.0;
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc_report_cli_{}_{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// A resonance at MODE_HZ with damping `zeta` driven by a fixed-seed pseudo-random force.
 fn resonance(n: usize, zeta: f64) -> (Vec<f64>, Vec<f64>) {
@@ -38,7 +30,7 @@ fn resonance(n: usize, zeta: f64) -> (Vec<f64>, Vec<f64>) {
     (d, y)
 }
 
-fn runs_dir(name: &str) -> PathBuf {
+fn runs_dir(name: &str) -> crate::common::Scratch {
     let n = 8000;
     let (d, open) = resonance(n, 0.01);
     let (_, controlled) = resonance(n, 0.1);
@@ -69,7 +61,7 @@ fn runs_dir(name: &str) -> PathBuf {
             ("mpc".into(), rec(controlled, u, err)),
         ],
     };
-    let dir = dir(name);
+    let dir = crate::common::scratch("report_cli", name);
     write_runs(&set, &dir).unwrap();
     dir
 }
@@ -164,7 +156,7 @@ fn one_line_error(o: &Output, needle: &str) {
 
 #[test]
 fn bad_inputs_exit_2_with_one_line() {
-    let base = dir("bad");
+    let base = crate::common::scratch("report_cli", "bad");
     let out = base.join("out");
     let out = out.to_str().unwrap();
     // a missing runs directory

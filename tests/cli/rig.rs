@@ -4,7 +4,8 @@ use crate::common::{arg, assert_ran, assert_refused, avc, scratch};
 
 #[test]
 fn export_writes_a_model_with_the_rig_channels() {
-    let out = scratch("rig", "export").join("truth.json");
+    let d = scratch("rig", "export");
+    let out = d.join("truth.json");
     let stdout = assert_ran(&avc(&["rig", "export", "-o", arg(&out)]));
     assert!(stdout.contains("16.07"), "{stdout}");
     let m = avc_ident::model_io::read_model(&out).unwrap();

@@ -5,12 +5,6 @@ use crate::common::{arg, assert_refused, avc};
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("avc_simulate_cli_{}_{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 /// `avc design` on the identified rig plant with the rig's settings
 /// (`datasets/rig/design.toml`, the README's pipeline).
 fn design(d: &Path) -> PathBuf {
@@ -44,7 +38,7 @@ fn one_line_error(o: &Output, needle: &str) {
 
 #[test]
 fn short_run_and_errors() {
-    let d = dir("run");
+    let d = crate::common::scratch("simulate_cli", "run");
     let design = design(&d);
     let runs = d.join("runs");
     let args = |scenario: &'static str, controllers: &'static str| {
@@ -120,7 +114,7 @@ fn short_run_and_errors() {
 /// know the faults; bad specifications are one-line errors.
 #[test]
 fn faulted_runs_are_analyzed_and_reported() {
-    let d = dir("faults");
+    let d = crate::common::scratch("simulate_cli", "faults");
     let design = design(&d);
     let runs = d.join("runs");
     let simulate = |extra: &[&str]| {

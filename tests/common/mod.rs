@@ -28,12 +28,37 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// A fresh, empty folder `avc_<group>_<pid>_<name>` in the temporary directory.
-pub fn scratch(group: &str, name: &str) -> PathBuf {
+/// A fresh, empty folder `avc_<group>_<pid>_<name>` in the temporary directory, removed when
+/// the guard is dropped (kept when the test fails, to look at).
+pub fn scratch(group: &str, name: &str) -> Scratch {
     let d = std::env::temp_dir().join(format!("avc_{group}_{}_{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
-    d
+    Scratch(d)
+}
+
+/// The folder of [`scratch`]; derefs to its path.
+pub struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
 }
 
 /// `path` as a `&str` argument.
