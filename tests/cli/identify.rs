@@ -2,8 +2,6 @@
 
 use std::path::{Path, PathBuf};
 
-/// A scratch directory unique to this test.
-
 /// FRF CSV of two modes (16 and 77 Hz), outputs `ldv`, inputs `piezo1`, `shaker`, on `lines`
 /// lines from 0 to 250 Hz; `edit` may alter the rows.
 fn write_frf(dir: &Path, lines: usize, edit: impl Fn(usize, &mut Vec<String>)) -> PathBuf {

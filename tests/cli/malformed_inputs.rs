@@ -5,8 +5,6 @@ use crate::common::{assert_refused, avc};
 use std::path::Path;
 use std::process::Command;
 
-/// A fresh folder for one case.
-
 /// Names of the files in `dir`, sorted.
 fn listing(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
