@@ -253,7 +253,7 @@ fn print_result(r: &TuneResult) {
                 let e = &t.evaluation;
                 let k = &t.knobs;
                 println!(
-                    "  internal model `{im}`{}: {} | gamma {}, r x{}, rf {:e}, mode weights {:?} | \
+                    "  internal model `{im}`{}: {} | gamma {}, r x{}, rf {:e}, mode weights {:?}, observer weights {:?} (x qf_b) | \
                      attenuation (dB) {} | worst {:+.1} dB at {:.1} Hz, margin {:.3}, FRF RMS {:.3} x open | \
                      {}",
                     if e.feasible { "" } else { " (INFEASIBLE)" },
@@ -262,6 +262,7 @@ fn print_result(r: &TuneResult) {
                     k.r_scale,
                     k.rf,
                     k.mode_weights,
+                    k.observer_weights,
                     e.attenuation_db
                         .iter()
                         .map(|v| format!("{v:+.1}"))
@@ -303,7 +304,7 @@ fn write_report(
         })
         .collect();
     let report = Report {
-        format: "avc-tune-3",
+        format: "avc-tune-4",
         settings,
         target_modes_hz: &r.models.target_modes_hz,
         plant_modes_hz: &r.models.plant_modes_hz,

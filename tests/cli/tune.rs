@@ -38,7 +38,7 @@ fn tune(dir: &Path, judged: &str, extra: &[&str]) -> std::process::Output {
 fn best_unstable_perturbed(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("tune/tune.json")).unwrap();
     let json: serde_json::Value = serde_json::from_str(&text).unwrap();
-    assert_eq!(json["format"], "avc-tune-3");
+    assert_eq!(json["format"], "avc-tune-4");
     let best = json["best"].as_str().unwrap().to_string();
     let choice = json["choices"]
         .as_array()

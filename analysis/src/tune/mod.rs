@@ -35,7 +35,8 @@
 //!    reported ([`Evaluation::unstable_perturbed`]).
 //! 4. **Reach** ([`Reach`]): each target mode the best design attenuates by less than
 //!    [`REACH_DB`] is searched alone (the same descent from the best design, that mode's
-//!    attenuation maximised under the same bounds); a design found there that is better for all
+//!    attenuation maximised under the same bounds, the observer's process noise on each target
+//!    mode, [`Knobs::observer_weights`], searched too); a design found there that is better for all
 //!    the target modes (the max-min objective has ridges a coordinate descent does not cross)
 //!    starts a new main descent, at most twice. A mode even that cannot lift to
 //!    [`REACH_DB`] is named out of reach of the bench; otherwise it was traded for the others.

@@ -6,6 +6,7 @@ use super::settings::{DesignBands, TuneSettings};
 use super::TuneError;
 use crate::predict::{predict_design, MeasuredLoop, PredictSettings, Sampling};
 use avc_control::design::{DesignConfig, RepetitiveDesign};
+use avc_control::modal_weights::mode_projectors;
 use avc_ident::frf::Frf;
 use avc_ident::identify::Target;
 use serde::Serialize;
@@ -23,6 +24,10 @@ const R_SCALES: [f64; 11] = [
 const RFS: [f64; 13] = [
     2.0, 2e-1, 2e-2, 2e-3, 2e-4, 2e-5, 2e-6, 2e-7, 2e-8, 2e-9, 2e-10, 2e-11, 2e-12,
 ];
+/// Observer weights tried per target mode (factors on the base `qf_b`, [`Knobs::observer_weights`]):
+/// a 0.40 m beam with a 15 g tip mass, its third mode at 243 Hz, went from +4.4 to +13.1 dB
+/// there with 2e4.
+const OBSERVER_WEIGHTS: [f64; 7] = [0.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6];
 /// Output weights tried per design-plant mode ([`avc_control::modal_weights`]).
 const MODE_WEIGHTS: [f64; 10] = [0.0, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8];
 /// The pairs of settings (gamma 0, input weight 1, `rf` 2) a stalled descent moves together: the
@@ -58,6 +63,14 @@ pub struct Knobs {
     pub rf: f64,
     /// Output weight per design-plant mode.
     pub mode_weights: Vec<f64>,
+    /// Extra observer process noise per oscillatory mode of the (discrete) design plant, as
+    /// factors on the base `qf_b` ([`avc_control::modal_weights::process_noise`]): the controller
+    /// damps only what the observer follows, and a mode the base noise model excites little (a
+    /// patch near its node) stays slow in the observer however the controller weighs it.
+    pub observer_weights: Vec<f64>,
+    /// The entries of `observer_weights` the search moves: the modes nearest the target modes.
+    #[serde(skip)]
+    pub observer_modes: Vec<usize>,
 }
 
 impl Knobs {
@@ -69,6 +82,13 @@ impl Knobs {
         c.mpc.r_weight = base.mpc.r_weight * self.r_scale;
         c.mpc.mode_weights = self.mode_weights.clone();
         c.observer.rf = self.rf;
+        if self.observer_weights.iter().any(|&f| f != 0.0) {
+            c.observer.mode_weights = self
+                .observer_weights
+                .iter()
+                .map(|f| f * base.observer.qf_b)
+                .collect();
+        }
         c
     }
 }
@@ -378,10 +398,10 @@ impl Problem<'_> {
 }
 
 /// The settings a descent from `k` moves: gamma, the input weight, `rf` and, when the settings
-/// allow, one output weight per design-plant mode.
+/// allow, one output weight per design-plant mode and one observer weight per target mode.
 fn dimensions(k: &Knobs, settings: &TuneSettings) -> usize {
     3 + if settings.mode_weights {
-        k.mode_weights.len()
+        k.mode_weights.len() + k.observer_modes.len()
     } else {
         0
     }
@@ -392,8 +412,10 @@ fn sweeps_of(k: &Knobs, settings: &TuneSettings) -> usize {
     MAX_PASSES * (dimensions(k, settings) + PAIRS.len())
 }
 
-/// The values of setting `dim` around `k` (`dim` 0: gamma, 1: r_scale, 2: rf, 3..: mode weights).
+/// The values of setting `dim` around `k` (`dim` 0: gamma, 1: r_scale, 2: rf, then the output
+/// weights, then the observer weights).
 fn neighbours(k: &Knobs, dim: usize) -> Vec<Knobs> {
+    let nm = k.mode_weights.len();
     let with = |f: &dyn Fn(&mut Knobs)| {
         let mut n = k.clone();
         f(&mut n);
@@ -403,11 +425,39 @@ fn neighbours(k: &Knobs, dim: usize) -> Vec<Knobs> {
         0 => GAMMAS.iter().map(|&g| with(&|n| n.gamma = g)).collect(),
         1 => R_SCALES.iter().map(|&r| with(&|n| n.r_scale = r)).collect(),
         2 => RFS.iter().map(|&r| with(&|n| n.rf = r)).collect(),
-        d => MODE_WEIGHTS
+        d if d < 3 + nm => MODE_WEIGHTS
             .iter()
             .map(|&w| with(&|n| n.mode_weights[d - 3] = w))
             .collect(),
+        d => {
+            let i = k.observer_modes[d - 3 - nm];
+            OBSERVER_WEIGHTS
+                .iter()
+                .map(|&w| with(&|n| n.observer_weights[i] = w))
+                .collect()
+        }
     }
+}
+
+/// The oscillatory modes of the discrete design plant of `design` (their count) and, for each
+/// target mode, the index of the one nearest in frequency (ascending, no repeats).
+fn observer_modes(design: &RepetitiveDesign, targets_hz: &[f64]) -> (usize, Vec<usize>) {
+    let Ok(modes) = mode_projectors(design.plant.sys.a()) else {
+        return (0, Vec::new());
+    };
+    let hz: Vec<f64> = modes
+        .iter()
+        .map(|m| m.angle / (2.0 * std::f64::consts::PI * design.config.ts))
+        .collect();
+    let mut nearest: Vec<usize> = targets_hz
+        .iter()
+        .filter_map(|&t| {
+            (0..hz.len()).min_by(|&a, &b| (hz[a] - t).abs().total_cmp(&(hz[b] - t).abs()))
+        })
+        .collect();
+    nearest.sort_unstable();
+    nearest.dedup();
+    (hz.len(), nearest)
 }
 
 /// Search the design (module documentation of [`super`]) for the measured `plant` and
@@ -470,6 +520,15 @@ pub fn tune(
         DesignBands::Whole => i == last,
         DesignBands::Both => true,
     };
+    // the observer's modes of each design plant (the same for every internal model)
+    let observed: Vec<(usize, Vec<usize>)> = models
+        .plants
+        .iter()
+        .map(|p| {
+            let d = RepetitiveDesign::new(&p.model, &models.generator, &probe.config)?;
+            Ok(observer_modes(&d, &models.target_modes_hz))
+        })
+        .collect::<Result<_, TuneError>>()?;
     let starts: Vec<Knobs> = INTERNAL_MODELS
         .iter()
         .flat_map(|im| {
@@ -478,16 +537,22 @@ pub fn tune(
                 .iter()
                 .enumerate()
                 .filter(|(i, _)| tried(*i))
-                .map(|(i, p)| Knobs {
-                    plant: i,
-                    internal_model: im.to_string(),
-                    gamma: base.mpc.gamma,
-                    r_scale: 1.0,
-                    rf: base.observer.rf,
-                    mode_weights: vec![0.0; p.model.nstates() / 2],
+                .map(|(i, p)| {
+                    let count = observed[i].0;
+                    Knobs {
+                        plant: i,
+                        internal_model: im.to_string(),
+                        gamma: base.mpc.gamma,
+                        r_scale: 1.0,
+                        rf: base.observer.rf,
+                        mode_weights: vec![0.0; p.model.nstates() / 2],
+                        observer_weights: vec![0.0; count],
+                        // moved only when a target mode is left below REACH_DB (below)
+                        observer_modes: Vec::new(),
+                    }
                 })
         })
-        .collect();
+        .collect::<Vec<_>>();
     let mut sweeps = Sweeps {
         done: 0,
         // one descent per start, three with the robustness check (below)
@@ -586,7 +651,9 @@ pub fn tune(
         let weak: Vec<usize> = (0..e.attenuation_db.len())
             .filter(|&j| e.attenuation_db[j] < REACH_DB)
             .collect();
-        sweeps.total = sweeps.done + weak.len() * sweeps_of(&chosen.knobs, settings);
+        let mut observing = chosen.knobs.clone();
+        observing.observer_modes = observed[observing.plant].1.clone();
+        sweeps.total = sweeps.done + weak.len() * sweeps_of(&observing, settings);
         let mut better: Option<(Knobs, Evaluation)> = None;
         reach = weak
             .into_iter()
@@ -595,7 +662,9 @@ pub fn tune(
                     focus: Some(j),
                     ..problem
                 };
-                let (k, a) = alone.descend(chosen.knobs.clone(), &mut sweeps);
+                // the observer weights of the target modes join the search here: the mode may be
+                // one the observer follows too slowly for the controller to damp
+                let (k, a) = alone.descend(observing.clone(), &mut sweeps);
                 let overall = problem.evaluate(&k);
                 if overall.better_than(better.as_ref().map_or(&e, |b| &b.1)) {
                     better = Some((k, overall));
@@ -759,6 +828,31 @@ mod tests {
         }
         assert_eq!("whole".parse::<DesignBands>(), Ok(DesignBands::Whole));
         assert!("all".parse::<DesignBands>().is_err());
+    }
+
+    /// The observer weights are factors on the base `qf_b`; all zero leaves the paper's noise
+    /// model (no mode weights at all).
+    #[test]
+    fn observer_weights_scale_the_base_process_noise() {
+        let base = rig_base();
+        let mut k = Knobs {
+            plant: 0,
+            internal_model: NO_INTERNAL_MODEL.into(),
+            gamma: 0.95,
+            r_scale: 1.0,
+            rf: 2.0,
+            mode_weights: vec![0.0; 3],
+            observer_weights: vec![0.0; 3],
+            observer_modes: vec![2],
+        };
+        assert!(k.config(&base).observer.mode_weights.is_empty());
+        k.observer_weights[2] = 1e4;
+        let w = k.config(&base).observer.mode_weights;
+        assert_eq!(w, vec![0.0, 0.0, 1e4 * base.observer.qf_b]);
+        // the search moves only the observed modes' entries
+        let moved = neighbours(&k, 3 + 3);
+        assert_eq!(moved.len(), OBSERVER_WEIGHTS.len());
+        assert!(moved.iter().all(|n| n.observer_weights[..2] == [0.0, 0.0]));
     }
 
     #[test]
