@@ -192,27 +192,12 @@ fn a_mode_outside_the_excitation_gets_no_number() {
     assert!(judge_modes(&open, &closed, "y", "d", &[900.0], 0.05, chirp).is_ok());
     // A mode within the guard of the band's end is not judged (its window would reach past
     // the excitation), one just inside is.
-    let m = judge_modes(
-        &open,
-        &closed,
-        "y",
-        "d",
-        &[16.0],
-        0.05,
-        Some(band(0.0, 16.5)),
-    )
-    .unwrap();
+    let up_to = |hi: f64| {
+        judge_modes(&open, &closed, "y", "d", &[16.0], 0.05, Some(band(0.0, hi))).unwrap()
+    };
+    let m = up_to(16.5);
     assert!(!m[0].excited && m[0].attenuation.is_none(), "{:?}", m[0]);
-    let m = judge_modes(
-        &open,
-        &closed,
-        "y",
-        "d",
-        &[16.0],
-        0.05,
-        Some(band(0.0, 17.0)),
-    )
-    .unwrap();
+    let m = up_to(17.0);
     let a = m[0].attenuation.expect("judged");
     assert!(a.open_peak_hz <= 17.0 / (1.0 + BAND_EDGE_GUARD), "{a:?}");
     // The band of the ratios: the excitation within the FRF band.
