@@ -10,8 +10,14 @@
 //! 3. has been bit-identical for `frozen_samples` consecutive samples (a live sensor has noise;
 //!    the first `frozen_samples - 1` samples of a frozen stretch pass);
 //! 4. where the controller has an observer, has an innovation `|e_i| > innovation_sigmas
-//!    sqrt(S_ii)` with `S = C P C' + Rf` the steady innovation covariance of the observer. This
-//!    test applies only to a sample that follows an accepted one: after a gap the open-loop
+//!    sqrt(max(S_ii, m_i))` with `S = C P C' + Rf` the steady innovation covariance of the
+//!    observer and `m_i` the mean square of the innovations that passed (exponentially weighted
+//!    over [`INNOVATION_WINDOW_S`], starting at `S_ii`). `S` is what the design assumes: a design
+//!    tuned for a fast observer takes `Rf` far below the sensor's real noise, and a test on `S`
+//!    alone then rejects ordinary samples at random (a tuned design with rf 2e-9 on a 255 mm
+//!    beam: the intermittent open-loop steps read as +20 dB at 620 Hz at coherence 0.14 in the
+//!    random test; with the test on `m` too, +2.8 dB, coherence 0.98, as predicted). This test
+//!    applies only to a sample that follows an accepted one: after a gap the open-loop
 //!    prediction has drifted and a large innovation is expected, and a shifted plant whose
 //!    innovations all lie far out is then corrected every other sample instead of never.
 //!
@@ -131,17 +137,27 @@ impl RejectionStats {
     }
 }
 
+/// Time constant (s) of the mean square of the accepted innovations the innovation test also
+/// scales by (module documentation, test 4).
+pub const INNOVATION_WINDOW_S: f64 = 0.5;
+
 /// The online check of one controller (module documentation): screen each sample, judge the
 /// innovation, and the gain on the command. Allocation-free after construction.
 #[derive(Clone, Debug)]
 pub struct MeasurementGuard {
     range: f64,
     frozen_samples: usize,
-    /// `innovation_sigmas sqrt(S_ii)` per output (empty: no innovation test).
-    innovation_limit: Vec<f64>,
+    /// `innovation_sigmas^2`.
+    sigmas_sq: f64,
+    /// `S_ii` per output (empty: no innovation test).
+    innovation_var: Vec<f64>,
+    /// Per-step forgetting factor of `innovation_ms`.
+    ms_decay: f64,
     short_gap_steps: usize,
     ramp_per_step: f64,
     // state
+    /// Mean square of the accepted innovations per output.
+    innovation_ms: Vec<f64>,
     last: Vec<f64>,
     repeats: Vec<usize>,
     gap: usize,
@@ -161,11 +177,11 @@ impl MeasurementGuard {
         innovation_sd: Option<&[f64]>,
     ) -> Result<Self, MeasurementCheckError> {
         settings.validate()?;
-        let innovation_limit = match innovation_sd {
+        let innovation_var: Vec<f64> = match innovation_sd {
             Some(sd)
                 if settings.innovation_sigmas > 0.0 && settings.innovation_sigmas.is_finite() =>
             {
-                sd.iter().map(|s| settings.innovation_sigmas * s).collect()
+                sd.iter().map(|s| s * s).collect()
             }
             _ => Vec::new(),
         };
@@ -173,7 +189,10 @@ impl MeasurementGuard {
         Ok(MeasurementGuard {
             range: settings.range.unwrap_or(f64::INFINITY),
             frozen_samples: settings.frozen_samples,
-            innovation_limit,
+            sigmas_sq: settings.innovation_sigmas * settings.innovation_sigmas,
+            innovation_ms: innovation_var.clone(),
+            innovation_var,
+            ms_decay: (-ts / INNOVATION_WINDOW_S).exp(),
             short_gap_steps: (settings.short_gap / ts).round() as usize,
             ramp_per_step: 1.0 / ramp_steps,
             last: vec![f64::NAN; p],
@@ -187,6 +206,7 @@ impl MeasurementGuard {
 
     /// Back to the initial state (no history, gain 1, statistics cleared).
     pub fn reset(&mut self) {
+        self.innovation_ms.copy_from_slice(&self.innovation_var);
         self.last.fill(f64::NAN);
         self.repeats.fill(0);
         self.gap = 0;
@@ -218,16 +238,22 @@ impl MeasurementGuard {
     }
 
     /// Test 4 on the observer's innovation `e` of a screened sample: false if it lies far
-    /// outside the observer's covariance and the previous sample was accepted.
+    /// outside both the observer's covariance and the innovations accepted lately, and the
+    /// previous sample was accepted. A sample that passes updates that mean square.
     pub fn innovation_ok(&mut self, e: &[f64]) -> bool {
-        if !self.accepted || self.innovation_limit.is_empty() {
+        if self.innovation_var.is_empty() {
             return true;
         }
-        let ok = e
-            .iter()
-            .zip(&self.innovation_limit)
-            .all(|(e, lim)| e.abs() <= *lim);
-        if !ok {
+        let ok = !self.accepted
+            || e.iter()
+                .zip(self.innovation_var.iter().zip(&self.innovation_ms))
+                .all(|(e, (v, m))| e * e <= self.sigmas_sq * v.max(*m));
+        if ok {
+            let a = self.ms_decay;
+            for (m, e) in self.innovation_ms.iter_mut().zip(e) {
+                *m = a * *m + (1.0 - a) * e * e;
+            }
+        } else {
             self.stats.innovation += 1;
         }
         ok
@@ -317,6 +343,35 @@ mod tests {
     fn step(g: &mut MeasurementGuard, y: f64, e: f64) -> (bool, f64) {
         let ok = g.screen(&[y]) && g.innovation_ok(&[e]);
         (ok, g.conclude(ok))
+    }
+
+    /// A design that assumes far less noise than the sensor has (sqrt(S) = 1e-3 against
+    /// innovations of RMS about 1): the test follows the innovations accepted lately, so the
+    /// ordinary samples pass after the first, and a spike far beyond them is still rejected.
+    #[test]
+    fn the_innovation_test_scales_with_the_innovations_seen() {
+        let mut g = MeasurementGuard::new(
+            &MeasurementCheck {
+                innovation_sigmas: 5.0,
+                ..MeasurementCheck::default()
+            },
+            1e-3,
+            1,
+            Some(&[1e-3]),
+        )
+        .unwrap();
+        // a sawtooth of RMS about 1 (never bit-identical, so never frozen); every other sample
+        // after a rejection passes untested, and those build the mean square up
+        let e = |k: usize| ((k % 7) as f64 - 3.0) * 0.5 + 1e-6 * k as f64;
+        let rejected = (0..4000)
+            .filter(|&k| !step(&mut g, 0.01 * k as f64, e(k)).0)
+            .count();
+        let late = (4000..8000)
+            .filter(|&k| !step(&mut g, 0.01 * k as f64, e(k)).0)
+            .count();
+        assert!(rejected < 40, "{rejected} of the first 4000 rejected");
+        assert_eq!(late, 0);
+        assert!(!step(&mut g, 100.0, 50.0).0, "a spike of 50 x the RMS");
     }
 
     #[test]
