@@ -441,7 +441,7 @@ fn neighbours(k: &Knobs, dim: usize) -> Vec<Knobs> {
 
 /// The oscillatory modes of the discrete design plant of `design` (their count) and, for each
 /// target mode, the index of the one nearest in frequency (ascending, no repeats).
-fn observer_modes(design: &RepetitiveDesign, targets_hz: &[f64]) -> (usize, Vec<usize>) {
+fn observed_modes(design: &RepetitiveDesign, targets_hz: &[f64]) -> (usize, Vec<usize>) {
     let Ok(modes) = mode_projectors(design.plant.sys.a()) else {
         return (0, Vec::new());
     };
@@ -526,7 +526,7 @@ pub fn tune(
         .iter()
         .map(|p| {
             let d = RepetitiveDesign::new(&p.model, &models.generator, &probe.config)?;
-            Ok(observer_modes(&d, &models.target_modes_hz))
+            Ok(observed_modes(&d, &models.target_modes_hz))
         })
         .collect::<Result<_, TuneError>>()?;
     let starts: Vec<Knobs> = INTERNAL_MODELS
