@@ -162,21 +162,27 @@ fn options(a: &Args) -> Options {
     }
 }
 
+/// The zeros of channel `(i, j)` in the upper half plane and on the real axis: `(|s| / 2 pi` in
+/// Hz, in the right half plane`)`.
+fn upper_zeros(
+    model: &StateSpace,
+    i: usize,
+    j: usize,
+) -> Result<Vec<(f64, bool)>, Box<dyn std::error::Error>> {
+    Ok(channel_zeros(model, i, j)?
+        .into_iter()
+        .filter(|z| z.im >= 0.0)
+        .map(|z| (z.norm() / (2.0 * std::f64::consts::PI), z.re >= 0.0))
+        .collect())
+}
+
 fn print_zeros(model: &StateSpace) -> CmdResult {
     println!("zeros (upper half plane and real; Hz = |s| / 2 pi, LHP/RHP = sign of Re s):");
     for (i, y) in model.outputs().iter().enumerate() {
         for (j, u) in model.inputs().iter().enumerate() {
-            let z = channel_zeros(model, i, j)?;
-            let shown: Vec<String> = z
+            let shown: Vec<String> = upper_zeros(model, i, j)?
                 .iter()
-                .filter(|s| s.im >= 0.0)
-                .map(|s| {
-                    format!(
-                        "{:.3} Hz {}",
-                        s.norm() / (2.0 * std::f64::consts::PI),
-                        if s.re < 0.0 { "LHP" } else { "RHP" }
-                    )
-                })
+                .map(|&(hz, rhp)| format!("{hz:.3} Hz {}", if rhp { "RHP" } else { "LHP" }))
                 .collect();
             println!("  {y}/{u}: {}", shown.join(", "));
         }
@@ -185,18 +191,17 @@ fn print_zeros(model: &StateSpace) -> CmdResult {
 }
 
 /// Zeros of channel `(i, j)` in the right half plane (upper half plane and real) at most
-/// `fmax_hz` from the origin.
+/// `fmax_hz` from the origin, Hz.
 fn rhp_zeros_in_band(
     model: &StateSpace,
     i: usize,
     j: usize,
     fmax_hz: f64,
 ) -> Result<Vec<f64>, Box<dyn std::error::Error>> {
-    Ok(channel_zeros(model, i, j)?
+    Ok(upper_zeros(model, i, j)?
         .into_iter()
-        .filter(|z| z.im >= 0.0 && z.re >= 0.0)
-        .map(|z| z.norm() / (2.0 * std::f64::consts::PI))
-        .filter(|&hz| hz <= fmax_hz)
+        .filter(|&(hz, rhp)| rhp && hz <= fmax_hz)
+        .map(|(hz, _)| hz)
         .collect())
 }
 

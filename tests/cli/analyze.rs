@@ -129,7 +129,6 @@ fn attenuation_rms_ratio_and_saturation() {
     ]);
     assert!(o.status.success());
     assert_eq!(std::fs::read(&out).unwrap(), first);
-    std::fs::remove_dir_all(&runs).unwrap();
 }
 
 #[test]
@@ -144,5 +143,4 @@ fn missing_runs_directory_is_one_line_exit_2() {
     ]);
     assert_refused(&o, &["manifest.json"]);
     assert!(!out.exists());
-    std::fs::remove_dir_all(&d).unwrap();
 }

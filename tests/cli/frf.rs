@@ -96,7 +96,6 @@ fn estimates_a_delay_and_reports_averages() {
     ]);
     assert!(o2.status.success());
     assert_eq!(std::fs::read(&out).unwrap(), first);
-    std::fs::remove_dir_all(&d).unwrap();
 }
 
 /// Run `avc frf` on `csv` with `extra` arguments; expect exit 2 and a message containing `needle`.
@@ -118,7 +117,6 @@ fn fails(name: &str, csv: &str, extra: &[&str], needle: &str) {
     let o = avc(&args);
     assert_refused(&o, &[needle]);
     assert!(!out.exists(), "{name}: wrote an output");
-    std::fs::remove_dir_all(&d).unwrap();
 }
 
 fn good_rows(n: usize) -> String {
@@ -246,7 +244,6 @@ fn lpm_estimates_the_delay_without_leakage_and_writes_std() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let frf = read_frf(&out).unwrap();
     assert!(frf.std().is_some() && frf.coherence().is_some());
-    std::fs::remove_dir_all(&d).unwrap();
 }
 
 #[test]

@@ -99,7 +99,6 @@ fn rejects_the_clipped_and_the_double_hit_and_matches_numpy() {
         assert!((m.freq_hz / f - 1.0).abs() < 2e-3, "{m:?}");
         assert!((m.zeta / z - 1.0).abs() < 0.05, "{m:?}");
     }
-    std::fs::remove_dir_all(&d).unwrap();
 }
 
 #[test]
@@ -155,5 +154,4 @@ fn bad_hammer_input_exits_2_with_a_named_problem() {
         );
         assert!(!out.exists());
     }
-    std::fs::remove_dir_all(&d).unwrap();
 }

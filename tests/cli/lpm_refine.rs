@@ -147,7 +147,6 @@ fn rig_record_through_lpm_gets_mode_1_damping_and_the_50_hz_zero() {
         (z.norm() / zt.norm() - 1.0).abs() < 0.05,
         "zero {z} vs truth {zt}"
     );
-    std::fs::remove_dir_all(&d).unwrap();
 }
 
 /// `--refine ml` on the embedded plant FRF: the cost drops, the fit does not get worse, and every
@@ -192,7 +191,6 @@ fn refine_ml_lowers_the_cost_on_the_rig_plant() {
         "{out}"
     );
     assert!(out.contains("std [Hz]"), "{out}");
-    std::fs::remove_dir_all(&d).unwrap();
 }
 
 #[test]
@@ -228,5 +226,4 @@ fn new_options_reject_bad_input_with_exit_2() {
             "{extra:?}: {err}"
         );
     }
-    std::fs::remove_dir_all(&d).unwrap();
 }

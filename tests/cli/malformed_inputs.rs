@@ -70,7 +70,6 @@ fn refuse_files(
             "{name}: input {file} changed"
         );
     }
-    std::fs::remove_dir_all(&dir).unwrap();
     stderr
 }
 
@@ -115,7 +114,6 @@ fn the_valid_uff_template_converts() {
         csv.starts_with("freq_hz,y/u.re,y/u.im\n0,1,2\n1,3,4\n"),
         "{csv}"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

@@ -105,7 +105,6 @@ fn draws_every_figure_of_a_runs_dir() {
     }
     // no d_estimate channel: no estimation-error figure
     assert!(!out.join("estimation_error.png").exists());
-    std::fs::remove_dir_all(&runs).unwrap();
     std::fs::remove_dir_all(&out).unwrap();
 }
 
@@ -147,7 +146,6 @@ fn draws_the_figures_of_a_results_json() {
         out.to_str().unwrap(),
     ]);
     one_line_error(&o, "runs directory");
-    std::fs::remove_dir_all(&runs).unwrap();
 }
 
 fn one_line_error(o: &Output, needle: &str) {
@@ -185,6 +183,4 @@ fn bad_inputs_exit_2_with_one_line() {
         .replace("\"ldv\"", "\"acc\"");
     std::fs::write(&m, text).unwrap();
     one_line_error(&avc(&["report", runs.to_str().unwrap(), "-o", out]), "acc");
-    std::fs::remove_dir_all(&runs).unwrap();
-    std::fs::remove_dir_all(&base).unwrap();
 }

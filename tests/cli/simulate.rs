@@ -105,7 +105,6 @@ fn short_run_and_errors() {
         runs.to_str().unwrap(),
     ]);
     one_line_error(&o, "bad.json");
-    std::fs::remove_dir_all(&d).unwrap();
 }
 
 /// Issue 17: `--fault` injects faults and the manifest lists them; the faulted runs (a laser
@@ -194,5 +193,4 @@ fn faulted_runs_are_analyzed_and_reported() {
     ] {
         one_line_error(&simulate(&["--fault", spec]), needle);
     }
-    std::fs::remove_dir_all(&d).unwrap();
 }

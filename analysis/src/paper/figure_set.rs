@@ -180,16 +180,20 @@ fn designs(
 /// model itself, [`super::designs::tuned`]); the best tuned design when the search found none
 /// with it.
 fn tuned_repetitive_saturation<'a>(study: &'a Study) -> Result<&'a ScenarioOutcome, FigureError> {
-    let mut tuned = study.compared.iter().filter(|c| {
-        matches!(
-            c.candidate.choice,
-            DesignChoice::Tuned | DesignChoice::TunedRepetitive
-        )
-    });
-    let first = tuned.clone().next();
+    let tuned: Vec<_> = study
+        .compared
+        .iter()
+        .filter(|c| {
+            matches!(
+                c.candidate.choice,
+                DesignChoice::Tuned | DesignChoice::TunedRepetitive
+            )
+        })
+        .collect();
     let c = tuned
+        .iter()
         .find(|c| !c.candidate.designed.design.aug.gamma.modes.is_empty())
-        .or(first)
+        .or(tuned.first())
         .ok_or_else(|| FigureError::NoData("no tuned design was run".into()))?;
     ScenarioOutcome::find(&c.outcomes, Scenario::Saturation).ok_or_else(|| {
         FigureError::NoData(format!(

@@ -5,7 +5,7 @@ use super::robust::robust_loops;
 use super::settings::{DesignBands, TuneSettings};
 use super::TuneError;
 use crate::predict::{predict_design, MeasuredLoop, PredictSettings, Sampling};
-use avc_control::design::{DesignConfig, RepetitiveDesign};
+use avc_control::design::{DesignConfig, DiscretePlant, RepetitiveDesign};
 use avc_control::modal_weights::mode_projectors;
 use avc_ident::frf::Frf;
 use avc_ident::identify::Target;
@@ -66,7 +66,8 @@ pub struct Knobs {
     /// Extra observer process noise per oscillatory mode of the (discrete) design plant, as
     /// factors on the base `qf_b` ([`avc_control::modal_weights::process_noise`]): the controller
     /// damps only what the observer follows, and a mode the base noise model excites little (a
-    /// patch near its node) stays slow in the observer however the controller weighs it.
+    /// patch near its node) stays slow in the observer however the controller weighs it. All
+    /// zero: the base configuration's `[observer] mode_weights` stay as they are.
     pub observer_weights: Vec<f64>,
     /// The entries of `observer_weights` the search moves: the modes nearest the target modes.
     #[serde(skip)]
@@ -255,10 +256,7 @@ impl Problem<'_> {
             return Evaluation::failed("no output/disturbance pair".into());
         };
         let attenuation_db: Vec<f64> = pair.modes.iter().map(|m| m.attenuation_db).collect();
-        let min_attenuation_db = match self.focus {
-            Some(j) => attenuation_db.get(j).copied().unwrap_or(f64::NEG_INFINITY),
-            None => attenuation_db.iter().copied().fold(f64::INFINITY, f64::min),
-        };
+        let min_attenuation_db = objective(&attenuation_db, self.focus);
         let s = self.settings;
         let margin = p.margin.sigma_min;
         let violation = (pair.worst.db - s.amplification_db).max(0.0)
@@ -397,6 +395,14 @@ impl Problem<'_> {
     }
 }
 
+/// The attenuation a search maximises: that of the `focus` mode ([`Reach`]), or the smallest.
+fn objective(attenuation_db: &[f64], focus: Option<usize>) -> f64 {
+    match focus {
+        Some(j) => attenuation_db.get(j).copied().unwrap_or(f64::NEG_INFINITY),
+        None => attenuation_db.iter().copied().fold(f64::INFINITY, f64::min),
+    }
+}
+
 /// The settings a descent from `k` moves: gamma, the input weight, `rf` and, when the settings
 /// allow, one output weight per design-plant mode and one observer weight per target mode.
 fn dimensions(k: &Knobs, settings: &TuneSettings) -> usize {
@@ -439,15 +445,16 @@ fn neighbours(k: &Knobs, dim: usize) -> Vec<Knobs> {
     }
 }
 
-/// The oscillatory modes of the discrete design plant of `design` (their count) and, for each
-/// target mode, the index of the one nearest in frequency (ascending, no repeats).
-fn observed_modes(design: &RepetitiveDesign, targets_hz: &[f64]) -> (usize, Vec<usize>) {
-    let Ok(modes) = mode_projectors(design.plant.sys.a()) else {
+/// The oscillatory modes of the discrete design plant `plant` (their count: the observer's mode
+/// weights, [`avc_control::modal_weights::process_noise`]) and, for each target mode, the index
+/// of the one nearest in frequency (ascending, no repeats).
+fn observed_modes(plant: &DiscretePlant, ts: f64, targets_hz: &[f64]) -> (usize, Vec<usize>) {
+    let Ok(modes) = mode_projectors(plant.sys.a()) else {
         return (0, Vec::new());
     };
     let hz: Vec<f64> = modes
         .iter()
-        .map(|m| m.angle / (2.0 * std::f64::consts::PI * design.config.ts))
+        .map(|m| m.angle / (2.0 * std::f64::consts::PI * ts))
         .collect();
     let mut nearest: Vec<usize> = targets_hz
         .iter()
@@ -525,8 +532,8 @@ pub fn tune(
         .plants
         .iter()
         .map(|p| {
-            let d = RepetitiveDesign::new(&p.model, &models.generator, &probe.config)?;
-            Ok(observed_modes(&d, &models.target_modes_hz))
+            let d = DiscretePlant::new(&p.model, base.ts, &base.disturbance_inputs)?;
+            Ok(observed_modes(&d, base.ts, &models.target_modes_hz))
         })
         .collect::<Result<_, TuneError>>()?;
     let starts: Vec<Knobs> = INTERNAL_MODELS
@@ -665,7 +672,11 @@ pub fn tune(
                 // the observer weights of the target modes join the search here: the mode may be
                 // one the observer follows too slowly for the controller to damp
                 let (k, a) = alone.descend(observing.clone(), &mut sweeps);
-                let overall = problem.evaluate(&k);
+                // the same loop judged for all target modes (only the objective differs)
+                let overall = Evaluation {
+                    min_attenuation_db: objective(&a.attenuation_db, None),
+                    ..a.clone()
+                };
                 if overall.better_than(better.as_ref().map_or(&e, |b| &b.1)) {
                     better = Some((k, overall));
                 }
