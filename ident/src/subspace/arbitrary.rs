@@ -9,8 +9,11 @@
 //! weight. The LQ factorisation `[𝒲; 𝒢] = [[L11, 0], [L21, L22]] Q^T` removes the input part; the
 //! left singular vectors of `L22` belonging to the n largest singular values span the range of
 //! `O_q` (MAL96 eqs. (30)–(33)). The LQ is computed as the QR factorisation of the transpose,
-//! `L = R^T`, so only `R` is formed (Householder, [`super::householder`]), never `Q`; the zeros of the input part
-//! are skipped ([`signal_subspace`]).
+//! `L = R^T`, so only `R` is formed, never `Q`, and the zeros of the input part are skipped
+//! ([`signal_subspace`]). The input part is removed in O(q N) by the isometric Arnoldi process
+//! ([`super::isometric`]) where the points' Vandermonde matrix is well conditioned (the
+//! continuous-time cases: the bilinear map spreads the band over the circle), otherwise by a
+//! Householder QR of that matrix ([`super::householder`], O(q^2 N); short arcs).
 
 use super::householder::qr_in_place;
 use super::workspace::{view, Workspace};
@@ -78,6 +81,107 @@ fn r_in_place(mut a: faer::MatMut<'_, f64>) -> Mat<f64> {
     Mat::from_fn(cols, cols, |i, j| if i <= j { a[(i, j)] } else { 0.0 })
 }
 
+/// `R22` by the isometric Arnoldi path ([`super::isometric`]): the rests of every input's
+/// `T_G` in the original coordinates (`2N` rows each), stacked over the inputs and factored;
+/// `None` where that path does not apply.
+fn r22_isometric(
+    z: &[Complex64],
+    data: &FrfData,
+    q: usize,
+    qw: usize,
+    ws: &mut Workspace,
+) -> Option<Mat<f64>> {
+    use super::isometric::{basis, Points, BUFFERS};
+    let (m, p) = (data.ninputs(), data.noutputs());
+    let rows = 2 * z.len();
+    let qp = q * p;
+    // The basis' buffers, a scratch vector, and t = w G[r, j] per (j, r) at j p + r; every
+    // vector real parts first ([`super::isometric`]).
+    let need = (BUFFERS + 1 + m * p) * rows;
+    if ws.vectors.len() < need {
+        ws.vectors.resize(need, 0.0);
+    }
+    let (buffers, rest) = ws.vectors[..need].split_at_mut(BUFFERS * rows);
+    let (y, starts) = rest.split_at_mut(rows);
+    let nl = z.len();
+    for (jr, t) in starts.chunks_exact_mut(rows).enumerate() {
+        let (j, r) = (jr / p, jr % p);
+        let (re, im) = t.split_at_mut(nl);
+        for k in 0..nl {
+            let x = data.g[k][(r, j)] * data.weight(k);
+            re[k] = x.re;
+            im[k] = x.im;
+        }
+    }
+    // At least q p rows, so that R22 is square (zero rows change nothing). Input j's rests in
+    // rows j 2N .. (j + 1) 2N, column i p + r; column r starts as t and becomes r_0.
+    let mut stacked = view(&mut ws.stacked, (rows * m).max(qp), qp);
+    stacked.as_mut().get_mut(rows * m.., ..).fill(0.0);
+    let weights = (0..z.len()).map(|k| data.weight(k));
+    let (zr, zi): (Vec<f64>, Vec<f64>) = z.iter().map(|x| (x.re, x.im)).unzip();
+    let points = Points { re: &zr, im: &zi };
+    let basis = {
+        let (first, _) = stacked.as_mut().split_at_col_mut(p);
+        let mut r0: Vec<&mut [f64]> = first
+            .col_iter_mut()
+            .flat_map(|c| {
+                c.try_as_col_major_mut()
+                    .expect("contiguous column")
+                    .as_slice_mut()
+                    .chunks_exact_mut(rows)
+                    .take(m)
+            })
+            .collect();
+        // r0 is ordered (r, j).
+        for (rj, r0) in r0.iter_mut().enumerate() {
+            let (r, j) = (rj / m, rj % m);
+            r0.copy_from_slice(&starts[(j * p + r) * rows..(j * p + r + 1) * rows]);
+        }
+        basis(&points, weights, qw, buffers, &mut r0)?
+    };
+    for (jr, t) in starts.chunks_exact_mut(rows).enumerate() {
+        let (j, r) = (jr / p, jr % p);
+        let block = stacked.as_mut().get_mut(j * rows..(j + 1) * rows, ..);
+        basis.rests(&points, t, y, block, r, p, q);
+    }
+    Some(r_in_place(stacked))
+}
+
+/// `R22` by Householder QR: `V = Q_V R_V`, `Q_V^T` applied to every input's `T_G`, the rests
+/// below the first `q_w` rows stacked and factored.
+fn r22_householder(
+    z: &[Complex64],
+    data: &FrfData,
+    q: usize,
+    qw: usize,
+    ws: &mut Workspace,
+) -> Mat<f64> {
+    let (m, p) = (data.ninputs(), data.noutputs());
+    let nl = z.len();
+    let qp = q * p;
+    let mut v = view(&mut ws.vandermonde, 2 * nl, qw);
+    // T_G^(1) | ... | T_G^(m); column (j, i, r) at j q p + i p + r.
+    let mut tg = view(&mut ws.data, 2 * nl, m * qp);
+    fill_data(z, data, q, v.as_mut(), tg.as_mut());
+    let reflectors = qr_in_place(v.as_mut());
+    reflectors.apply_transpose(v.as_ref(), tg.as_mut());
+    let skip = qw;
+    let rest = 2 * nl - skip;
+    if m == 1 && rest >= qp {
+        r_in_place(tg.get_mut(skip.., ..))
+    } else {
+        // At least q p rows, so that R22 is square (zero rows change nothing).
+        let mut y = view(&mut ws.stacked, (rest * m).max(qp), qp);
+        y.as_mut().get_mut(rest * m.., ..).fill(0.0);
+        for j in 0..m {
+            y.as_mut()
+                .get_mut(j * rest..(j + 1) * rest, ..)
+                .copy_from(tg.as_ref().get(skip.., j * qp..(j + 1) * qp));
+        }
+        r_in_place(y.as_mut())
+    }
+}
+
 /// The signal subspace from the `L22` block: `L22 = R22^T`, so its left singular vectors are the
 /// right singular vectors of `R22`.
 ///
@@ -100,28 +204,10 @@ pub fn signal_subspace(
     let (m, p) = (data.ninputs(), data.noutputs());
     let nl = z.len();
     let qw = if keep_d { q } else { q - 1 };
-    let qp = q * p;
-    let floor = super::order::round_off_floor(2 * nl * m, qw * m + qp);
-    let mut v = view(&mut ws.vandermonde, 2 * nl, qw);
-    // T_G^(1) | ... | T_G^(m); column (j, i, r) at j q p + i p + r.
-    let mut tg = view(&mut ws.data, 2 * nl, m * qp);
-    fill_data(z, data, q, v.as_mut(), tg.as_mut());
-    let reflectors = qr_in_place(v.as_mut());
-    reflectors.apply_transpose(v.as_ref(), tg.as_mut());
-    let skip = qw;
-    let rest = 2 * nl - skip;
-    let r22 = if m == 1 && rest >= qp {
-        r_in_place(tg.get_mut(skip.., ..))
-    } else {
-        // At least q p rows, so that R22 is square (zero rows change nothing).
-        let mut y = view(&mut ws.stacked, (rest * m).max(qp), qp);
-        y.as_mut().get_mut(rest * m.., ..).fill(0.0);
-        for j in 0..m {
-            y.as_mut()
-                .get_mut(j * rest..(j + 1) * rest, ..)
-                .copy_from(tg.as_ref().get(skip.., j * qp..(j + 1) * qp));
-        }
-        r_in_place(y.as_mut())
+    let floor = super::order::round_off_floor(2 * nl * m, qw * m + q * p);
+    let r22 = match r22_isometric(z, data, q, qw, ws) {
+        Some(r22) => r22,
+        None => r22_householder(z, data, q, qw, ws),
     };
     let svd = r22
         .svd()
@@ -132,4 +218,78 @@ pub fn signal_subspace(
         singular_values: (0..s.nrows()).map(|i| s[i]).collect(),
         floor,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two outputs, two inputs: three lightly damped modes at the angles `theta`, weighted.
+    fn frf(theta: &[f64]) -> (Vec<Complex64>, Vec<Mat<Complex64>>, Vec<f64>) {
+        let z: Vec<Complex64> = theta
+            .iter()
+            .map(|&t| Complex64::from_polar(1.0, t))
+            .collect();
+        let poles = [(0.995, 0.4), (0.99, 1.1), (0.985, 2.0)];
+        let g = z
+            .iter()
+            .map(|&zk| {
+                Mat::from_fn(2, 2, |r, j| {
+                    poles
+                        .iter()
+                        .enumerate()
+                        .map(|(i, &(rho, angle))| {
+                            let pole = Complex64::from_polar(rho, angle);
+                            let res = Complex64::new(1.0 + (r + 2 * j + i) as f64, 0.5 * i as f64);
+                            res / (zk - pole) + res.conj() / (zk - pole.conj())
+                        })
+                        .sum()
+                })
+            })
+            .collect();
+        let w = (0..z.len()).map(|k| 1.0 + 0.5 * (k as f64).sin()).collect();
+        (z, g, w)
+    }
+
+    fn gram(r: &Mat<f64>) -> Mat<f64> {
+        r.transpose() * r
+    }
+
+    #[test]
+    fn isometric_r22_is_the_householder_one() {
+        // A wide arc (as the bilinear map gives the continuous-time cases): the structured
+        // path applies and agrees to round-off, with and without D.
+        let theta: Vec<f64> = (0..900).map(|k| 0.01 + 0.0033 * k as f64).collect();
+        let (z, g, w) = frf(&theta);
+        let f = vec![0.0; z.len()];
+        let data = FrfData {
+            freqs_hz: &f,
+            g: &g,
+            weights: Some(&w),
+        };
+        let mut ws = Workspace::new();
+        for (q, qw) in [(12, 11), (12, 12), (20, 19)] {
+            let fast = r22_isometric(&z, &data, q, qw, &mut ws).expect("structured path applies");
+            let slow = r22_householder(&z, &data, q, qw, &mut ws);
+            let (a, b) = (gram(&fast), gram(&slow));
+            let err = (&a - &b).norm_max() / b.norm_max();
+            assert!(err < 1e-11, "q {q}, q_w {qw}: relative error {err:e}");
+        }
+    }
+
+    #[test]
+    fn short_arc_falls_back_to_householder() {
+        // 0..pi/4 (0-250 Hz at 2 kHz): V's monomials are numerically dependent at q = 24.
+        let theta: Vec<f64> = (0..501)
+            .map(|k| k as f64 * std::f64::consts::FRAC_PI_4 / 500.0)
+            .collect();
+        let (z, g, w) = frf(&theta);
+        let f = vec![0.0; z.len()];
+        let data = FrfData {
+            freqs_hz: &f,
+            g: &g,
+            weights: Some(&w),
+        };
+        assert!(r22_isometric(&z, &data, 24, 23, &mut Workspace::new()).is_none());
+    }
 }

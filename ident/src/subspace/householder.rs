@@ -32,7 +32,8 @@ fn slice_mut(col: faer::ColMut<'_, f64>) -> &mut [f64] {
         .as_slice_mut()
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+/// `a . b`, four partial sums.
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let mut acc = [0.0; 4];
     let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
     let tail: f64 = ac

@@ -24,6 +24,7 @@ pub mod bilinear;
 pub mod fit;
 mod householder;
 pub mod idft;
+mod isometric;
 pub mod lsq;
 pub mod order;
 pub mod shift;
