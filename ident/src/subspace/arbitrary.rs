@@ -224,31 +224,47 @@ pub fn signal_subspace(
 mod tests {
     use super::*;
 
-    /// Two outputs, two inputs: three lightly damped modes at the angles `theta`, weighted.
-    fn frf(theta: &[f64]) -> (Vec<Complex64>, Vec<Mat<Complex64>>, Vec<f64>) {
-        let z: Vec<Complex64> = theta
-            .iter()
-            .map(|&t| Complex64::from_polar(1.0, t))
-            .collect();
-        let poles = [(0.995, 0.4), (0.99, 1.1), (0.985, 2.0)];
-        let g = z
-            .iter()
-            .map(|&zk| {
-                Mat::from_fn(2, 2, |r, j| {
-                    poles
-                        .iter()
-                        .enumerate()
-                        .map(|(i, &(rho, angle))| {
-                            let pole = Complex64::from_polar(rho, angle);
-                            let res = Complex64::new(1.0 + (r + 2 * j + i) as f64, 0.5 * i as f64);
-                            res / (zk - pole) + res.conj() / (zk - pole.conj())
-                        })
-                        .sum()
+    /// Two outputs, two inputs, three lightly damped modes, weighted lines at the angles given.
+    struct Case {
+        z: Vec<Complex64>,
+        g: Vec<Mat<Complex64>>,
+        w: Vec<f64>,
+        f: Vec<f64>,
+    }
+
+    impl Case {
+        fn new(theta: impl Iterator<Item = f64>) -> Self {
+            let z: Vec<Complex64> = theta.map(|t| Complex64::from_polar(1.0, t)).collect();
+            let poles = [(0.995, 0.4), (0.99, 1.1), (0.985, 2.0)];
+            let g = z
+                .iter()
+                .map(|&zk| {
+                    Mat::from_fn(2, 2, |r, j| {
+                        poles
+                            .iter()
+                            .enumerate()
+                            .map(|(i, &(rho, angle))| {
+                                let pole = Complex64::from_polar(rho, angle);
+                                let res =
+                                    Complex64::new(1.0 + (r + 2 * j + i) as f64, 0.5 * i as f64);
+                                res / (zk - pole) + res.conj() / (zk - pole.conj())
+                            })
+                            .sum()
+                    })
                 })
-            })
-            .collect();
-        let w = (0..z.len()).map(|k| 1.0 + 0.5 * (k as f64).sin()).collect();
-        (z, g, w)
+                .collect();
+            let w = (0..z.len()).map(|k| 1.0 + 0.5 * (k as f64).sin()).collect();
+            let f = vec![0.0; z.len()];
+            Self { z, g, w, f }
+        }
+
+        fn data(&self) -> FrfData<'_> {
+            FrfData {
+                freqs_hz: &self.f,
+                g: &self.g,
+                weights: Some(&self.w),
+            }
+        }
     }
 
     fn gram(r: &Mat<f64>) -> Mat<f64> {
@@ -259,18 +275,12 @@ mod tests {
     fn isometric_r22_is_the_householder_one() {
         // A wide arc (as the bilinear map gives the continuous-time cases): the structured
         // path applies and agrees to round-off, with and without D.
-        let theta: Vec<f64> = (0..900).map(|k| 0.01 + 0.0033 * k as f64).collect();
-        let (z, g, w) = frf(&theta);
-        let f = vec![0.0; z.len()];
-        let data = FrfData {
-            freqs_hz: &f,
-            g: &g,
-            weights: Some(&w),
-        };
+        let case = Case::new((0..900).map(|k| 0.01 + 0.0033 * k as f64));
         let mut ws = Workspace::new();
         for (q, qw) in [(12, 11), (12, 12), (20, 19)] {
-            let fast = r22_isometric(&z, &data, q, qw, &mut ws).expect("structured path applies");
-            let slow = r22_householder(&z, &data, q, qw, &mut ws);
+            let fast = r22_isometric(&case.z, &case.data(), q, qw, &mut ws)
+                .expect("structured path applies");
+            let slow = r22_householder(&case.z, &case.data(), q, qw, &mut ws);
             let (a, b) = (gram(&fast), gram(&slow));
             let err = (&a - &b).norm_max() / b.norm_max();
             assert!(err < 1e-11, "q {q}, q_w {qw}: relative error {err:e}");
@@ -280,16 +290,7 @@ mod tests {
     #[test]
     fn short_arc_falls_back_to_householder() {
         // 0..pi/4 (0-250 Hz at 2 kHz): V's monomials are numerically dependent at q = 24.
-        let theta: Vec<f64> = (0..501)
-            .map(|k| k as f64 * std::f64::consts::FRAC_PI_4 / 500.0)
-            .collect();
-        let (z, g, w) = frf(&theta);
-        let f = vec![0.0; z.len()];
-        let data = FrfData {
-            freqs_hz: &f,
-            g: &g,
-            weights: Some(&w),
-        };
-        assert!(r22_isometric(&z, &data, 24, 23, &mut Workspace::new()).is_none());
+        let case = Case::new((0..501).map(|k| k as f64 * std::f64::consts::FRAC_PI_4 / 500.0));
+        assert!(r22_isometric(&case.z, &case.data(), 24, 23, &mut Workspace::new()).is_none());
     }
 }
