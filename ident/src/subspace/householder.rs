@@ -9,16 +9,21 @@
 //! `|beta_j| = ||x||`, `beta_j = -sign(x_j) ||x||`. The reflectors of a panel of columns
 //! `c0..c0 + w` combine to `H_{c0} ... H_{c0+w-1} = I - V T V^T` (T upper triangular,
 //! `T[., i] = -tau_i T[., ..i] V[.., ..i]^T v_i`). The panel is factored recursively
-//! ([`factor_panel`]), the rest of the matrix updated with two products per panel (faer's
-//! matmul).
-//! The column norms are plain sums of squares (scaled only when they would over- or underflow):
-//! faer's always-scaled norm is most of the cost of its QR on these tall matrices.
+//! ([`factor_panel`]), the rest of the matrix updated with two products over the tall part per
+//! panel (faer's matmul, [`reflect_rest`]). The column norms are plain sums of squares (scaled
+//! only when they would over- or underflow).
+//!
+//! Why not faer's QR: it is rank-revealing (a column whose residual is below `16 (m - row) eps`
+//! of its norm is skipped, about `4e-11` at 12 800 rows), which would clip the singular values
+//! of `L22` under the round-off floor the order rule reads ([`super::order`]); this is the plain
+//! Householder QR, as LAPACK's and the references'.
 
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 
-/// Columns per panel.
-const PANEL: usize = 32;
+/// Columns per panel (of 6, 8, 12, 16, 24 and 48, the fastest on the S case's `12802 x 48` rests and
+/// within 10 % of the best on the other shapes of the benchmarks).
+const PANEL: usize = 12;
 
 /// The reflectors of a factored matrix, one `T` per panel (the vectors stay in the matrix).
 pub(super) struct Reflectors {
@@ -79,41 +84,21 @@ fn make_reflector(x: &mut [f64]) -> f64 {
     (beta - alpha) / beta
 }
 
-/// Columns below which a panel is factored column by column.
-const LEAF: usize = 4;
-
 /// Factor the panel `p` (its first row is the head of its first reflector), the taus into
-/// `tau`: column by column (updating the later columns) up to [`LEAF`] columns, else the left
-/// half, its block reflector applied to the right half, then the right half (Elmroth &
-/// Gustavson's recursion, so that most of the panel work is matrix products).
+/// `tau`: one column is one reflector; a wider panel is its left half, that half's block
+/// reflector applied to the right half, then the right half (Elmroth & Gustavson, "Applying
+/// recursion to serial and parallel QR factorization leads to better performance", IBM J. Res.
+/// Dev. 44(4), 2000), so that every update inside the panel is a matrix product.
 fn factor_panel(mut p: MatMut<'_, f64>, tau: &mut [f64]) {
     let w = p.ncols();
-    if w > LEAF {
-        let h = w / 2;
-        let (mut left, right) = p.as_mut().split_at_col_mut(h);
-        factor_panel(left.as_mut(), &mut tau[..h]);
-        let t = block_t(left.as_ref(), &tau[..h]);
-        apply_block(left.as_ref(), t.as_ref(), right);
-        factor_panel(p.get_mut(h.., h..), &mut tau[h..]);
+    if w == 1 {
+        tau[0] = make_reflector(slice_mut(p.col_mut(0)));
         return;
     }
-    for (c, tau_c) in tau.iter_mut().enumerate() {
-        let (left, right) = p.as_mut().split_at_col_mut(c + 1);
-        let x = &mut slice_mut(left.col_mut(c))[c..];
-        *tau_c = make_reflector(x);
-        if *tau_c == 0.0 {
-            continue;
-        }
-        let v = &x[1..];
-        for y in right.col_iter_mut() {
-            let y = &mut slice_mut(y)[c..];
-            let s = *tau_c * (y[0] + dot(v, &y[1..]));
-            y[0] -= s;
-            for (yi, vi) in y[1..].iter_mut().zip(v) {
-                *yi -= s * vi;
-            }
-        }
-    }
+    let h = w / 2;
+    factor_panel(p.as_mut().get_mut(.., ..h), &mut tau[..h]);
+    reflect_rest(p.as_mut(), h, &tau[..h]);
+    factor_panel(p.get_mut(h.., h..), &mut tau[h..]);
 }
 
 /// The unit lower triangular top `w x w` block of the `V` of a factored panel (the rows below
@@ -127,28 +112,61 @@ fn top_of_v(p: MatRef<'_, f64>) -> Mat<f64> {
     })
 }
 
-/// `T` of `I - V T V^T` from the factored panel `p` and the taus (LAPACK `dlarft`, forward,
-/// column-wise, with `V^T V` as one product).
-fn block_t(p: MatRef<'_, f64>, tau: &[f64]) -> Mat<f64> {
-    let w = p.ncols();
-    let top = top_of_v(p);
-    let bottom = p.get(w.., ..);
-    let mut g = top.transpose() * &top;
+/// For `m = [P | B]` with the panel `P` (its first `w` columns) factored: `T` of
+/// `I - V T V^T` (LAPACK `dlarft`, forward, column-wise), returned, and `B <- (I - V T V^T)^T B`.
+/// `V^T V` and `V^T B` are one product over the tall part, `V^T [P | B]`, so the reflectors are
+/// read twice, not three times.
+fn reflect_rest(m: MatMut<'_, f64>, w: usize, tau: &[f64]) -> Mat<f64> {
+    let k = m.ncols() - w;
+    let top = top_of_v(m.as_ref().get(.., ..w));
+    // [V^T V | V^T B], the top w rows (V's unit triangle) first.
+    let mut gx = Mat::<f64>::zeros(w, w + k);
     matmul(
-        g.as_mut(),
+        gx.as_mut().get_mut(.., ..w),
+        Accum::Replace,
+        top.transpose(),
+        &top,
+        1.0,
+        Par::Seq,
+    );
+    matmul(
+        gx.as_mut().get_mut(.., w..),
+        Accum::Replace,
+        top.transpose(),
+        m.as_ref().get(..w, w..),
+        1.0,
+        Par::Seq,
+    );
+    let (_, tall) = m.as_ref().split_at_row(w);
+    matmul(
+        gx.as_mut(),
         Accum::Add,
-        bottom.transpose(),
-        bottom,
+        tall.get(.., ..w).transpose(),
+        tall,
         1.0,
         Par::Seq,
     );
     let mut t = Mat::<f64>::zeros(w, w);
     for i in 0..w {
         for r in 0..i {
-            let s: f64 = (r..i).map(|k| t[(r, k)] * g[(k, i)]).sum();
+            let s: f64 = (r..i).map(|c| t[(r, c)] * gx[(c, i)]).sum();
             t[(r, i)] = -tau[i] * s;
         }
         t[(i, i)] = tau[i];
+    }
+    if k > 0 {
+        let x = t.transpose() * gx.get(.., w..);
+        let (panel, b) = m.split_at_col_mut(w);
+        let (mut b_top, mut b_bottom) = b.split_at_row_mut(w);
+        matmul(b_top.as_mut(), Accum::Add, &top, &x, -1.0, Par::Seq);
+        matmul(
+            b_bottom.as_mut(),
+            Accum::Add,
+            panel.as_ref().get(w.., ..),
+            &x,
+            -1.0,
+            Par::Seq,
+        );
     }
     t
 }
@@ -178,24 +196,14 @@ fn apply_block(p: MatRef<'_, f64>, t: MatRef<'_, f64>, b: MatMut<'_, f64>) {
 pub(super) fn qr_in_place(mut a: MatMut<'_, f64>) -> Reflectors {
     let (rows, cols) = a.shape();
     assert!(rows >= cols, "QR of a wide matrix");
-    let mut tau = vec![0.0; PANEL];
+    let mut tau = [0.0; PANEL];
     let mut panels = Vec::new();
     let mut c0 = 0;
     while c0 < cols {
         let w = PANEL.min(cols - c0);
-        let (_, right) = a.as_mut().split_at_col_mut(c0);
-        let (panel, trailing) = right.split_at_col_mut(w);
-        let mut panel = panel.subrows_mut(c0, rows - c0);
-        factor_panel(panel.as_mut(), &mut tau[..w]);
-        let t = block_t(panel.as_ref(), &tau[..w]);
-        if trailing.ncols() > 0 {
-            apply_block(
-                panel.as_ref(),
-                t.as_ref(),
-                trailing.subrows_mut(c0, rows - c0),
-            );
-        }
-        panels.push((c0, t));
+        let mut rest = a.as_mut().get_mut(c0.., c0..);
+        factor_panel(rest.as_mut().get_mut(.., ..w), &mut tau[..w]);
+        panels.push((c0, reflect_rest(rest, w, &tau[..w])));
         c0 += w;
     }
     Reflectors { panels }
