@@ -15,7 +15,7 @@
 //! continuous-time cases: the bilinear map spreads the band over the circle), otherwise by a
 //! Householder QR of that matrix ([`super::householder`], O(q^2 N); short arcs).
 
-use super::householder::qr_in_place;
+use super::householder::{qr_in_place, slice_mut};
 use super::workspace::{view, Workspace};
 use super::{FrfData, SubspaceError};
 use faer::Mat;
@@ -45,8 +45,7 @@ fn fill_data(
     let (m, p) = (data.ninputs(), data.noutputs());
     let (qw, qp) = (v.ncols(), q * p);
     let write = |col: faer::ColMut<'_, f64>, values: &mut dyn Iterator<Item = Complex64>| {
-        let col = col.try_as_col_major_mut().expect("contiguous column");
-        for (pair, x) in col.as_slice_mut().chunks_exact_mut(2).zip(values) {
+        for (pair, x) in slice_mut(col).chunks_exact_mut(2).zip(values) {
             pair[0] = x.re;
             pair[1] = x.im;
         }
@@ -93,9 +92,10 @@ fn r22_isometric(
 ) -> Option<Mat<f64>> {
     use super::isometric::{basis, Points, BUFFERS};
     let (m, p) = (data.ninputs(), data.noutputs());
-    let rows = 2 * z.len();
+    let nl = z.len();
+    let rows = 2 * nl;
     let qp = q * p;
-    // The basis' buffers, a scratch vector, and t = w G[r, j] per (j, r) at j p + r; every
+    // The basis' buffers, a scratch vector, and t = w G[r, j] per (r, j) at r m + j; every
     // vector real parts first ([`super::isometric`]).
     let need = (BUFFERS + 1 + m * p) * rows;
     if ws.vectors.len() < need {
@@ -103,9 +103,8 @@ fn r22_isometric(
     }
     let (buffers, rest) = ws.vectors[..need].split_at_mut(BUFFERS * rows);
     let (y, starts) = rest.split_at_mut(rows);
-    let nl = z.len();
-    for (jr, t) in starts.chunks_exact_mut(rows).enumerate() {
-        let (j, r) = (jr / p, jr % p);
+    for (rj, t) in starts.chunks_exact_mut(rows).enumerate() {
+        let (r, j) = (rj / m, rj % m);
         let (re, im) = t.split_at_mut(nl);
         for k in 0..nl {
             let x = data.g[k][(r, j)] * data.weight(k);
@@ -117,30 +116,28 @@ fn r22_isometric(
     // rows j 2N .. (j + 1) 2N, column i p + r; column r starts as t and becomes r_0.
     let mut stacked = view(&mut ws.stacked, (rows * m).max(qp), qp);
     stacked.as_mut().get_mut(rows * m.., ..).fill(0.0);
-    let weights = (0..z.len()).map(|k| data.weight(k));
-    let (zr, zi): (Vec<f64>, Vec<f64>) = z.iter().map(|x| (x.re, x.im)).unzip();
-    let points = Points { re: &zr, im: &zi };
+    let points = Points::new(z);
     let basis = {
-        let (first, _) = stacked.as_mut().split_at_col_mut(p);
-        let mut r0: Vec<&mut [f64]> = first
+        // Column r's blocks j: the starts' order (r, j).
+        let mut r0: Vec<&mut [f64]> = stacked
+            .as_mut()
+            .get_mut(.., ..p)
             .col_iter_mut()
-            .flat_map(|c| {
-                c.try_as_col_major_mut()
-                    .expect("contiguous column")
-                    .as_slice_mut()
-                    .chunks_exact_mut(rows)
-                    .take(m)
-            })
+            .flat_map(|c| slice_mut(c).chunks_exact_mut(rows).take(m))
             .collect();
-        // r0 is ordered (r, j).
-        for (rj, r0) in r0.iter_mut().enumerate() {
-            let (r, j) = (rj / m, rj % m);
-            r0.copy_from_slice(&starts[(j * p + r) * rows..(j * p + r + 1) * rows]);
+        for (r0, t) in r0.iter_mut().zip(starts.chunks_exact(rows)) {
+            r0.copy_from_slice(t);
         }
-        basis(&points, weights, qw, buffers, &mut r0)?
+        basis(
+            &points,
+            (0..nl).map(|k| data.weight(k)),
+            qw,
+            buffers,
+            &mut r0,
+        )?
     };
-    for (jr, t) in starts.chunks_exact_mut(rows).enumerate() {
-        let (j, r) = (jr / p, jr % p);
+    for (rj, t) in starts.chunks_exact_mut(rows).enumerate() {
+        let (r, j) = (rj / m, rj % m);
         let block = stacked.as_mut().get_mut(j * rows..(j + 1) * rows, ..);
         basis.rests(&points, t, y, block, r, p, q);
     }

@@ -31,7 +31,8 @@ pub(super) struct Reflectors {
     panels: Vec<(usize, Mat<f64>)>,
 }
 
-fn slice_mut(col: faer::ColMut<'_, f64>) -> &mut [f64] {
+/// A contiguous column as a slice.
+pub(super) fn slice_mut(col: faer::ColMut<'_, f64>) -> &mut [f64] {
     col.try_as_col_major_mut()
         .expect("contiguous column")
         .as_slice_mut()

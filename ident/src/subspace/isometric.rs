@@ -36,8 +36,9 @@
 //! rounding, the two results differ while both annihilate `V`, and the Householder path (that
 //! of the reference results) is taken.
 
-use super::householder::dot;
+use super::householder::{dot, slice_mut};
 use faer::{Mat, MatMut};
+use num_complex::Complex64;
 
 /// A normalisation below this (the vectors are unit vectors) counts as breakdown.
 pub const BREAKDOWN: f64 = 1e-3;
@@ -64,9 +65,16 @@ pub(super) struct Basis<'a> {
 }
 
 /// The points, real and imaginary parts apart.
-pub(super) struct Points<'a> {
-    pub re: &'a [f64],
-    pub im: &'a [f64],
+pub(super) struct Points {
+    re: Vec<f64>,
+    im: Vec<f64>,
+}
+
+impl Points {
+    pub(super) fn new(z: &[Complex64]) -> Self {
+        let (re, im) = z.iter().map(|x| (x.re, x.im)).unzip();
+        Self { re, im }
+    }
 }
 
 /// `out = U x`.
@@ -157,6 +165,7 @@ pub(super) fn basis<'a>(
             return None;
         }
         if k + 1 == qw {
+            // u_{q_w} is not needed (nor its normalisation).
             coef.push((gamma, sigma, 1.0));
             break;
         }
@@ -204,12 +213,8 @@ fn vandermonde_condition(coef: &[(f64, f64, f64)]) -> f64 {
     let mut r = Mat::<f64>::zeros(qw, qw);
     r[(0, 0)] = 1.0;
     for i in 1..qw {
-        for j in 0..i {
-            let x = r[(j, i - 1)];
-            for row in 0..=(j + 1).min(qw - 1) {
-                r[(row, i)] += h[(row, j)] * x;
-            }
-        }
+        let next = &h * r.col(i - 1);
+        r.col_mut(i).copy_from(&next);
     }
     match r.singular_values() {
         Ok(s) if s.last().is_some_and(|&lo| lo > 0.0) => s[0] / s[qw - 1],
@@ -235,21 +240,13 @@ impl Basis<'_> {
         for i in 1..q {
             let kappa = self.sigma * dot(self.last, t);
             let (prev, cur) = (first + (i - 1) * stride, first + i * stride);
-            rotate(z, col(out.as_mut(), prev), y);
+            rotate(z, slice_mut(out.as_mut().col_mut(prev)), y);
             let c = dot(y, self.back);
-            let r = col(out.as_mut(), cur);
+            let r = slice_mut(out.as_mut().col_mut(cur));
             for (((ri, yi), ui), ni) in r.iter_mut().zip(y.iter()).zip(self.back).zip(self.next) {
                 *ri = yi - c * ui + kappa * ni;
             }
             rotate_in_place(z, t);
         }
     }
-}
-
-/// Column j of a column-major matrix as a slice.
-fn col(m: MatMut<'_, f64>, j: usize) -> &mut [f64] {
-    m.col_mut(j)
-        .try_as_col_major_mut()
-        .expect("contiguous column")
-        .as_slice_mut()
 }

@@ -8,9 +8,9 @@
 //!
 //! The regressor is formed in a state basis `T` where it is cheap, and `B = T B_T` after the
 //! solve (`C (xI - A)^-1 B = C T (xI - T^-1 A T)^-1 T^-1 B`):
-//! - the real modal basis (a real eigenvector per real pole, `[Re v, Im v]` per conjugate pair,
-//!   where `T^-1 A T` is block diagonal with blocks `[[a, b], [-b, a]]` for `a + jb`): O(n p) per
-//!   line, used when `cond(T) = ||T||_F ||T^-1||_F` is at most [`MAX_MODAL_CONDITION`];
+//! - the real modal basis ([`crate::modal::real_modal_basis`]: `T^-1 A T` block diagonal with
+//!   blocks `[[a, b], [-b, a]]` for the pairs `a +- jb`): O(n p) per line, used when
+//!   `cond(T) = ||T||_F ||T^-1||_F` is at most [`MAX_MODAL_CONDITION`];
 //! - otherwise the original basis, `C (xI - A)^-1 = ((xI - A^T)^-1 C^T)^T` with A^T reduced once
 //!   to Hessenberg form ([`crate::freqresp::Resolvent`]), O(n^2 p) per line.
 //!
@@ -21,7 +21,9 @@ use super::householder::qr_in_place;
 use super::workspace::{view, Workspace};
 use super::{Feedthrough, SubspaceError};
 use crate::freqresp::{Resolvent, ResolventScratch};
+use crate::linalg::norm_fro;
 use crate::lti::{Domain, StateSpace};
+use crate::modal::{real_modal_basis, Block};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use num_complex::Complex64;
@@ -29,13 +31,6 @@ use num_complex::Complex64;
 /// Largest condition number of the modal basis for which it is used (the solution's relative
 /// error grows with it).
 pub const MAX_MODAL_CONDITION: f64 = 1e6;
-
-/// A pole of the real modal form: a real one, or the pair `a +- jb` (`b > 0`) on two states.
-#[derive(Clone, Copy)]
-enum Pole {
-    Real(f64),
-    Pair(f64, f64),
-}
 
 /// `C (xI - A)^-1 T` at one point at a time, for a basis `T` (see the module documentation).
 enum Regressor {
@@ -45,7 +40,7 @@ enum Regressor {
         /// `C T`, `p x n`.
         ct: Mat<f64>,
         /// In the order of `T`'s columns.
-        poles: Vec<Pole>,
+        blocks: Vec<Block>,
     },
     Hessenberg {
         resolvent: Resolvent,
@@ -82,59 +77,19 @@ impl Regressor {
         })
     }
 
-    /// The real modal basis (unit columns), or `None`: eigenvalues not found or not in
-    /// conjugate pairs, or `cond(T)` above [`MAX_MODAL_CONDITION`].
+    /// The real modal basis ([`real_modal_basis`]), or `None`: no modal basis, or `cond(T)`
+    /// above [`MAX_MODAL_CONDITION`].
     fn modal(a: &Mat<f64>, c: &Mat<f64>) -> Option<Self> {
-        let n = a.nrows();
-        let eig = a.eigen().ok()?;
-        let (u, s) = (eig.U(), eig.S());
-        let mut t = Mat::<f64>::zeros(n, n);
-        let mut poles = Vec::with_capacity(n);
-        let mut col = 0;
-        for k in 0..n {
-            let lambda = s[k];
-            if lambda.im < 0.0 {
-                continue;
-            }
-            let width = if lambda.im > 0.0 { 2 } else { 1 };
-            if col + width > n {
-                return None;
-            }
-            let mut norm = 0.0;
-            for i in 0..n {
-                let v = u[(i, k)];
-                t[(i, col)] = v.re;
-                norm += v.re * v.re;
-                if width == 2 {
-                    t[(i, col + 1)] = v.im;
-                    norm += v.im * v.im;
-                }
-            }
-            let scale = 1.0 / norm.sqrt();
-            for w in 0..width {
-                for i in 0..n {
-                    t[(i, col + w)] *= scale;
-                }
-            }
-            poles.push(if width == 2 {
-                Pole::Pair(lambda.re, lambda.im)
-            } else {
-                Pole::Real(lambda.re)
-            });
-            col += width;
-        }
-        if col != n {
-            return None;
-        }
-        let t_inv = t.partial_piv_lu().solve(crate::linalg::eye(n));
-        let condition = t.norm_l2() * t_inv.norm_l2();
+        let (t, blocks) = real_modal_basis(a).ok()?;
+        let t_inv = t.partial_piv_lu().solve(crate::linalg::eye(a.nrows()));
+        let condition = norm_fro(&t) * norm_fro(&t_inv);
         if !(condition.is_finite() && condition <= MAX_MODAL_CONDITION) {
             return None;
         }
         Some(Self::Modal {
             ct: c * &t,
             t,
-            poles,
+            blocks,
         })
     }
 
@@ -142,20 +97,19 @@ impl Regressor {
     /// finite.
     fn eval(&mut self, x: Complex64, rows: &mut Mat<Complex64>) -> bool {
         match self {
-            Self::Modal { ct, poles, .. } => {
+            Self::Modal { ct, blocks, .. } => {
                 let mut finite = true;
                 for o in 0..ct.nrows() {
                     let mut s = 0;
-                    for pole in poles.iter() {
-                        match *pole {
-                            Pole::Real(l) => {
+                    for block in blocks.iter() {
+                        match *block {
+                            Block::Real(l) => {
                                 let v = ct[(o, s)] / (x - l);
                                 finite &= v.is_finite();
                                 rows[(o, s)] = v;
-                                s += 1;
                             }
-                            Pole::Pair(re, im) => {
-                                // [c1 c2] [[x - a, -b], [b, x - a]]^-1.
+                            Block::Pair { re, im } => {
+                                // [c1 c2] [[x - re, -im], [im, x - re]]^-1.
                                 let xa = x - re;
                                 let inv = 1.0 / (xa * xa + im * im);
                                 let (c1, c2) = (ct[(o, s)], ct[(o, s + 1)]);
@@ -164,9 +118,9 @@ impl Regressor {
                                 finite &= r1.is_finite() && r2.is_finite();
                                 rows[(o, s)] = r1;
                                 rows[(o, s + 1)] = r2;
-                                s += 2;
                             }
                         }
+                        s += block.width();
                     }
                 }
                 finite
